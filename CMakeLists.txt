@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.25)
+
+# The version lives in include/lmp/version.hpp only; CMake reads it from there.
+file(STRINGS include/lmp/version.hpp lmp_version_lines REGEX "#define LMP_VERSION_(MAJOR|MINOR|PATCH) ")
+foreach(part MAJOR MINOR PATCH)
+  string(REGEX REPLACE ".*LMP_VERSION_${part} ([0-9]+).*" "\\1" lmp_${part} "${lmp_version_lines}")
+endforeach()
+project(lmp VERSION ${lmp_MAJOR}.${lmp_MINOR}.${lmp_PATCH} LANGUAGES CXX
+        DESCRIPTION "Path planning with learned local-motion estimations")
+
+option(LMP_BUILD_TESTS      "Build lmp's tests"                  ${PROJECT_IS_TOP_LEVEL})
+option(LMP_BUILD_EXAMPLES   "Build lmp's examples"               ${PROJECT_IS_TOP_LEVEL})
+option(LMP_BUILD_BENCHMARKS "Build lmp's benchmarks"             ${PROJECT_IS_TOP_LEVEL})
+option(LMP_BUILD_TOOLS      "Build the lmp command line"         ${PROJECT_IS_TOP_LEVEL})
+option(LMP_INSTALL          "Generate lmp's install rules"       ${PROJECT_IS_TOP_LEVEL})
+option(LMP_WERROR           "Treat warnings in lmp's own targets as errors" OFF)
+set(LMP_SANITIZE "" CACHE STRING "Sanitizers for lmp's own targets, e.g. address,undefined")
+
+include(cmake/lmp_dependencies.cmake)
+
+add_library(lmp INTERFACE)
+add_library(lmp::lmp ALIAS lmp)
+file(GLOB_RECURSE lmp_headers CONFIGURE_DEPENDS include/lmp/*.hpp)
+target_sources(lmp INTERFACE FILE_SET HEADERS BASE_DIRS include FILES ${lmp_headers})
+target_compile_features(lmp INTERFACE cxx_std_20)
+target_link_libraries(lmp INTERFACE Eigen3::Eigen nanoflann::nanoflann lmp::stb)
+# Each public header must compile on its own: target all_verify_interface_header_sets.
+set_property(TARGET lmp PROPERTY VERIFY_INTERFACE_HEADER_SETS ${PROJECT_IS_TOP_LEVEL})
+
+# Warnings and sanitizers reach lmp's own targets only, never a consumer's.
+add_library(lmp_warnings INTERFACE)
+target_compile_options(lmp_warnings INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow>
+  $<$<AND:$<BOOL:${LMP_WERROR}>,$<CXX_COMPILER_ID:GNU,Clang>>:-Werror>)
+if(LMP_SANITIZE)
+  target_compile_options(lmp_warnings INTERFACE -fsanitize=${LMP_SANITIZE}
+                         -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(lmp_warnings INTERFACE -fsanitize=${LMP_SANITIZE})
+endif()
+
+if(LMP_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+if(LMP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(LMP_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(LMP_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(LMP_INSTALL)
+  include(cmake/lmp_install.cmake)
+endif()

@@ -1,0 +1,12 @@
+# Benchmarks: Google Benchmark (Debian: libbenchmark-dev), built in Release with -O3 -march=native.
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  message(STATUS "lmp: Google Benchmark not found (apt-get install libbenchmark-dev); no benchmarks")
+  return()
+endif()
+function(lmp_add_benchmark name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE lmp::lmp lmp_warnings benchmark::benchmark_main)
+  target_compile_options(${name} PRIVATE -O3 -march=native)
+endfunction()
+lmp_add_benchmark(bench_terrain)

@@ -1,0 +1,6 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+#pragma once
+
+// Every contract of lmp in one place.
+#include <lmp/space/concepts.hpp>

@@ -1,0 +1,17 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace lmp {
+
+/// The one exception lmp throws for bad input: a malformed file, a NaN, a shape mismatch, a
+/// value out of range. The message names the input (file, parameter) and the problem.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace lmp

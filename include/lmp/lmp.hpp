@@ -1,0 +1,22 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+#pragma once
+
+// The whole public library, for users and tests (never included from inside lmp).
+#include <lmp/concepts.hpp>
+#include <lmp/config.hpp>
+#include <lmp/error.hpp>
+#include <lmp/io/npy.hpp>
+#include <lmp/io/png.hpp>
+#include <lmp/random.hpp>
+#include <lmp/space/bounds.hpp>
+#include <lmp/space/r2.hpp>
+#include <lmp/space/se2.hpp>
+#include <lmp/space/so2.hpp>
+#include <lmp/terrain/heightmap.hpp>
+#include <lmp/terrain/heightmap_io.hpp>
+#include <lmp/terrain/patch.hpp>
+#include <lmp/terrain/simplex_noise.hpp>
+#include <lmp/terrain/terrain_families.hpp>
+#include <lmp/version.hpp>
+#include <lmp/viz/hillshade.hpp>

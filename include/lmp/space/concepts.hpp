@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+#pragma once
+
+#include <Eigen/Core>
+#include <concepts>
+
+#include <lmp/random.hpp>
+
+namespace lmp {
+
+/// A configuration space: states with a metric, steering, uniform sampling and an embedding.
+///
+/// - `distance` is a metric (zero on equal states, symmetric, triangle inequality).
+/// - `interpolate(a, b, t)` walks the shortest path from a (t = 0) to b (t = 1), and
+///   distance(a, interpolate(a, b, t)) = t distance(a, b).
+/// - `steer(from, to, length)` is `to` if it is at most `length` away, otherwise the state on the
+///   way at exactly `length`.
+/// - `embed` maps a state into R^embedding_dimension for a kd-tree, such that the Euclidean
+///   distance of embeddings never exceeds `distance` (so radius queries on embeddings return a
+///   superset of the true neighbours).
+template <class S>
+concept ConfigurationSpace =
+    requires(const S& s, const typename S::State& a, typename S::Scalar t, Rng& rng) {
+      requires std::floating_point<typename S::Scalar>;
+      { S::dimension } -> std::convertible_to<int>;
+      { S::embedding_dimension } -> std::convertible_to<int>;
+      { s.distance(a, a) } -> std::same_as<typename S::Scalar>;
+      { s.interpolate(a, a, t) } -> std::same_as<typename S::State>;
+      { s.steer(a, a, t) } -> std::same_as<typename S::State>;
+      { s.sample(rng) } -> std::same_as<typename S::State>;
+      { s.contains(a) } -> std::same_as<bool>;
+      {
+        s.embed(a)
+      } -> std::same_as<Eigen::Matrix<typename S::Scalar, S::embedding_dimension, 1>>;
+    };
+
+}  // namespace lmp

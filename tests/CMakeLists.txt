@@ -1,0 +1,45 @@
+find_package(doctest 2.4 REQUIRED)   # Debian: doctest-dev
+include(doctest)
+
+add_library(lmp_test_main OBJECT main.cpp)
+target_link_libraries(lmp_test_main PUBLIC doctest::doctest)
+
+# One executable per folder of the library, so that areas build in parallel and fail apart.
+function(lmp_add_test_folder folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${folder}/test_*.cpp)
+  add_executable(lmp_tests_${folder} ${sources})
+  target_link_libraries(lmp_tests_${folder} PRIVATE lmp::lmp lmp_warnings lmp_test_main)
+  target_include_directories(lmp_tests_${folder} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  doctest_discover_tests(lmp_tests_${folder} TEST_PREFIX "${folder}: "
+                         PROPERTIES ENVIRONMENT "${ARGN}")
+endfunction()
+
+# Debian's numpy lives with Debian's python; prefer it over any other python3 on PATH.
+find_program(LMP_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(LMP_DEBIAN_PYTHON python3)
+lmp_add_test_folder(space)
+lmp_add_test_folder(terrain)
+lmp_add_test_folder(io "LMP_PYTHON=${LMP_DEBIAN_PYTHON}")
+
+if(TARGET lmp_cli)
+  add_test(NAME "tools: lmp command line" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_cli.sh
+                                                  $<TARGET_FILE:lmp_cli>)
+endif()
+
+# Packaging: a consumer finds an installed lmp with find_package, another adds the source tree.
+set(prefix ${CMAKE_CURRENT_BINARY_DIR}/packaging/prefix)
+add_test(NAME "packaging: install" COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${prefix})
+set_tests_properties("packaging: install" PROPERTIES FIXTURES_SETUP lmp_installed)
+add_test(NAME "packaging: find_package consumer"
+         COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/packaging/find_package
+                 ${CMAKE_CURRENT_BINARY_DIR}/packaging/find_package
+                 --build-generator ${CMAKE_GENERATOR}
+                 --build-options -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 --test-command lmp_consumer)
+set_tests_properties("packaging: find_package consumer" PROPERTIES FIXTURES_REQUIRED lmp_installed)
+add_test(NAME "packaging: add_subdirectory consumer"
+         COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/packaging/add_subdirectory
+                 ${CMAKE_CURRENT_BINARY_DIR}/packaging/add_subdirectory
+                 --build-generator ${CMAKE_GENERATOR}
+                 --build-options -DLMP_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 --test-command lmp_consumer)

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.25)
+project(lmp_find_package_consumer LANGUAGES CXX)
+find_package(lmp 0.1 REQUIRED)
+add_executable(lmp_consumer ../consumer.cpp)
+target_link_libraries(lmp_consumer PRIVATE lmp::lmp)

@@ -1,0 +1,146 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+
+// Robot-centred patches against oracles that share no code with lmp: an analytic plane, an
+// independent brute-force formula, and where a landmark must appear for each heading.
+#include <doctest/doctest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+
+#include <lmp/random.hpp>
+#include <lmp/terrain/patch.hpp>
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+const double headings[] = {0, pi / 2, pi, 3 * pi / 2, 0.3, -2.2, 4.0};
+
+// Independent bilinear lookup: explicit corner weights, clamped to the cell-centre hull.
+double brute_height(const lmp::HeightArray& h, double res, Eigen::Vector2d origin, Eigen::Vector2d p) {
+  double u = (p.x() - origin.x()) / res - 0.5, v = (p.y() - origin.y()) / res - 0.5;
+  u = std::min(std::max(u, 0.0), double(h.cols() - 1));
+  v = std::min(std::max(v, 0.0), double(h.rows() - 1));
+  const int c = std::min(int(std::floor(u)), int(h.cols()) - 2 < 0 ? 0 : int(h.cols()) - 2);
+  const int r = std::min(int(std::floor(v)), int(h.rows()) - 2 < 0 ? 0 : int(h.rows()) - 2);
+  const double a = u - c, b = v - r;
+  auto at = [&](int rr, int cc) {
+    return double(h(std::min<Eigen::Index>(rr, h.rows() - 1), std::min<Eigen::Index>(cc, h.cols() - 1)));
+  };
+  return (1 - a) * (1 - b) * at(r, c) + a * (1 - b) * at(r, c + 1) + (1 - a) * b * at(r + 1, c) +
+         a * b * at(r + 1, c + 1);
+}
+
+// The world point of pixel (i, j): forward distance and leftward distance, rotated.
+Eigen::Vector2d pixel_world(Eigen::Vector2d centre, double heading, int size, double res, int i, int j) {
+  const double forward = res * (size / 2 - 1 - i);
+  const double left = -res * (j - size / 2);
+  return centre + Eigen::Rotation2Dd(heading) * Eigen::Vector2d(forward, left);
+}
+
+lmp::HeightArray random_array(int rows, int cols, std::uint64_t seed) {
+  lmp::Rng rng(seed);
+  lmp::HeightArray h(rows, cols);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) h(r, c) = static_cast<float>(lmp::uniform(rng, 0, 1));
+  }
+  return h;
+}
+
+}  // namespace
+
+TEST_CASE("patch: a plane is reproduced exactly at every heading") {
+  const double res = 0.05;
+  const Eigen::Vector2d origin(-2.0, 1.0);
+  lmp::HeightArray h(200, 200);
+  auto plane = [](Eigen::Vector2d p) { return 0.3 * p.x() - 0.7 * p.y() + 2.0; };
+  for (int r = 0; r < 200; ++r) {
+    for (int c = 0; c < 200; ++c) h(r, c) = float(plane(origin + res * Eigen::Vector2d(c + 0.5, r + 0.5)));
+  }
+  const lmp::Heightmap map(h, res, origin);
+  const Eigen::Vector2d centre(3.0, 5.5);
+  constexpr int size = 16;
+  for (const bool subtract : {false, true}) {
+    for (const double heading : headings) {
+      CAPTURE(heading);
+      CAPTURE(subtract);
+      const auto patch = lmp::extract_patch<size>(map, centre, heading, {.resolution = 0.03, .subtract_centre_height = subtract});
+      for (int i = 0; i < size; ++i) {
+        for (int j = 0; j < size; ++j) {
+          const double expected = plane(pixel_world(centre, heading, size, 0.03, i, j)) - (subtract ? plane(centre) : 0.0);
+          CHECK(patch(i, j) == doctest::Approx(expected).epsilon(1e-5).scale(1.0));
+        }
+      }
+      if (subtract) CHECK(std::abs(patch(size / 2 - 1, size / 2)) < 1e-5);
+    }
+  }
+}
+
+TEST_CASE("patch: equals an independent brute-force formula, also across the map border") {
+  const double res = 0.1;
+  const Eigen::Vector2d origin(0.5, -0.25);
+  const lmp::HeightArray h = random_array(37, 53, 99);  // asymmetric: rows != cols
+  const lmp::Heightmap map(h, res, origin);
+  lmp::Rng rng(5);
+  constexpr int size = 20;
+  for (int trial = 0; trial < 40; ++trial) {
+    // Centres inside and outside the map, so that clamping is exercised.
+    const Eigen::Vector2d centre(lmp::uniform(rng, -0.5, 6.5), lmp::uniform(rng, -1.0, 4.5));
+    const double heading = trial < 7 ? headings[trial] : lmp::uniform(rng, -10, 10);
+    const double patch_res = lmp::uniform(rng, 0.02, 0.2);
+    CAPTURE(trial);
+    const auto patch = lmp::extract_patch<size>(map, centre, heading, {.resolution = patch_res});
+    for (int i = 0; i < size; ++i) {
+      for (int j = 0; j < size; ++j) {
+        const double expected = brute_height(h, res, origin, pixel_world(centre, heading, size, patch_res, i, j));
+        CHECK(patch(i, j) == doctest::Approx(expected).epsilon(1e-5).scale(1.0));
+      }
+    }
+  }
+}
+
+TEST_CASE("patch: a landmark appears ahead, left, right or behind as the robot turns") {
+  // Flat map with one tall block 0.6 m north of the robot.
+  const double res = 0.02;
+  lmp::HeightArray h = lmp::HeightArray::Zero(200, 200);
+  const Eigen::Vector2d robot(2.0, 2.0);
+  for (int r = 0; r < 200; ++r) {
+    for (int c = 0; c < 200; ++c) {
+      const Eigen::Vector2d p = res * Eigen::Vector2d(c + 0.5, r + 0.5);
+      if ((p - (robot + Eigen::Vector2d(0, 0.6))).cwiseAbs().maxCoeff() < 0.1) h(r, c) = 1.0f;
+    }
+  }
+  const lmp::Heightmap map(h, res);
+  constexpr int size = 100;  // 2 m at 2 cm: the block is 30 px from the robot
+  auto block_pixel = [&](double heading) {
+    const auto patch = lmp::extract_patch<size>(map, robot, heading, {.resolution = 0.02});
+    Eigen::Index i = 0, j = 0;
+    patch.maxCoeff(&i, &j);
+    return std::pair<int, int>(int(i) - (size / 2 - 1), int(j) - size / 2);  // (down, right) from robot
+  };
+  // Facing north (+y): the block is ahead, i.e. towards row 0.
+  auto [down, right] = block_pixel(pi / 2);
+  CHECK(down < -20);
+  CHECK(std::abs(right) <= 6);
+  // Facing east (+x): north is on the robot's left, i.e. towards column 0.
+  std::tie(down, right) = block_pixel(0);
+  CHECK(std::abs(down) <= 6);
+  CHECK(right < -20);
+  // Facing west: north is on the right, the last columns.
+  std::tie(down, right) = block_pixel(pi);
+  CHECK(std::abs(down) <= 6);
+  CHECK(right > 20);
+  // Facing south: the block is behind, the last rows.
+  std::tie(down, right) = block_pixel(-pi / 2);
+  CHECK(down > 20);
+  CHECK(std::abs(right) <= 6);
+}
+
+TEST_CASE("patch: bad geometry or pose raises lmp::Error") {
+  const lmp::Heightmap map(lmp::HeightArray::Zero(4, 4), 0.1);
+  CHECK_THROWS_AS(lmp::extract_patch<4>(map, {0.2, 0.2}, 0.0, {.resolution = 0.0}), lmp::Error);
+  CHECK_THROWS_AS(lmp::extract_patch<4>(map, {0.2, 0.2}, 0.0, {.resolution = -1}), lmp::Error);
+  CHECK_THROWS_AS(lmp::extract_patch<4>(map, {NAN, 0.2}, 0.0, {.resolution = 0.1}), lmp::Error);
+  CHECK_THROWS_AS(lmp::extract_patch<4>(map, {0.2, 0.2}, INFINITY, {.resolution = 0.1}), lmp::Error);
+}

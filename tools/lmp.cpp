@@ -1,0 +1,158 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+
+// The lmp command line: one sub-command per job of the pipeline.
+
+#include <cstdio>
+#include <exception>
+#include <functional>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <lmp/error.hpp>
+#include <lmp/terrain/heightmap_io.hpp>
+#include <lmp/terrain/terrain_families.hpp>
+#include <lmp/version.hpp>
+#include <lmp/viz/hillshade.hpp>
+
+#include "cli.hpp"
+
+namespace {
+
+using lmp::cli::Command;
+
+std::string family_list() {
+  std::string s;
+  for (const auto& [family, name] : lmp::terrain_family_names) s += (s.empty() ? "" : "|") + std::string(name);
+  return s;
+}
+
+std::string describe(const lmp::Heightmap& map) {
+  char buffer[160];
+  std::snprintf(buffer, sizeof buffer, "%lld x %lld cells at %.4g m (%.4g x %.4g m), heights %.3g..%.3g m",
+                static_cast<long long>(map.cols()), static_cast<long long>(map.rows()), map.resolution(),
+                map.extent().x(), map.extent().y(), static_cast<double>(map.heights().minCoeff()),
+                static_cast<double>(map.heights().maxCoeff()));
+  return buffer;
+}
+
+Command terrain_command() {
+  Command c("terrain", "Generates a procedural terrain (Chavez-Garcia et al. 2018 families) and writes\n"
+                       "its heightmap (.png: 16-bit grey scaled to --max-height; .npy: float32 metres)\n"
+                       "and, optionally, a hill-shaded picture.");
+  c.option("family", family_list(), "terrain family", "bumps")
+      .option("seed", "N", "random seed; the same seed gives the same terrain", "0")
+      .option("size", "M", "side length in metres", "10")
+      .option("cells", "K", "cells per side (resolution = size / cells)", "500")
+      .option("max-height", "H", "heights span [0, H] metres", "0.5")
+      .option("out", "FILE.{png,npy}", "heightmap file to write")
+      .option("picture", "FILE.png", "hill-shaded picture to write");
+  return c;
+}
+
+int run_terrain(const Command& c) {
+  if (!c.is_set("out") && !c.is_set("picture")) c.fail("nothing to write: give --out and/or --picture");
+  lmp::TerrainParameters p;
+  p.family = lmp::terrain_family_from_string(c.text("family"));
+  p.seed = c.seed("seed");
+  p.size = c.positive("size");
+  const auto cells = c.integer("cells");
+  if (cells < 2 || cells > (1 << 15)) c.fail("--cells must be in [2, 32768], got " + c.text("cells"));
+  p.cells = static_cast<int>(cells);
+  p.max_height = c.positive("max-height");
+  const lmp::Heightmap map = lmp::generate_terrain(p);
+  std::cout << "terrain " << lmp::to_string(p.family) << " seed " << p.seed << ": " << describe(map) << "\n";
+  if (c.is_set("out")) {
+    lmp::write_heightmap(c.text("out"), map, {.resolution = map.resolution(), .height_scale = p.max_height});
+    std::cout << "wrote " << c.text("out") << " (read it with --resolution " << map.resolution()
+              << (lmp::detail::lower_extension(c.text("out")) == "png"
+                      ? " --height-scale " + c.text("max-height")
+                      : std::string())
+              << ")\n";
+  }
+  if (c.is_set("picture")) {
+    lmp::write_png(c.text("picture"), lmp::hillshade(map));
+    std::cout << "wrote " << c.text("picture") << "\n";
+  }
+  return 0;
+}
+
+Command picture_command() {
+  Command c("picture", "Reads a heightmap (.png or .npy) and writes a hill-shaded picture of it.");
+  c.required("map", "FILE.{png,npy}", "heightmap to draw")
+      .required("resolution", "R", "metres per cell (files do not store it)")
+      .option("height-scale", "S", "PNG only: metres at the largest grey value", "1")
+      .option("height-offset", "O", "PNG only: metres at grey value 0", "0")
+      .required("out", "FILE.png", "picture to write");
+  return c;
+}
+
+int run_picture(const Command& c) {
+  const lmp::Heightmap map = lmp::read_heightmap(
+      c.text("map"), {.resolution = c.positive("resolution"), .height_scale = c.positive("height-scale"),
+                      .height_offset = c.real("height-offset")});
+  std::cout << c.text("map") << ": " << describe(map) << "\n";
+  lmp::write_png(c.text("out"), lmp::hillshade(map));
+  std::cout << "wrote " << c.text("out") << "\n";
+  return 0;
+}
+
+struct Entry {
+  Command (*make)();
+  int (*run)(const Command&);
+};
+
+const std::vector<Entry>& commands() {
+  static const std::vector<Entry> list = {{terrain_command, run_terrain}, {picture_command, run_picture}};
+  return list;
+}
+
+void print_usage(std::ostream& out) {
+  out << "lmp " << lmp::version_string << ": path planning with learned local-motion estimations\n\n"
+      << "usage: lmp <command> [options]    (lmp <command> --help for its options)\n\ncommands:\n";
+  for (const auto& e : commands()) {
+    const Command c = e.make();
+    std::string name = "  " + c.name();
+    name.resize(14, ' ');
+    out << name << c.summary().substr(0, c.summary().find('\n')) << "\n";
+  }
+  out << "  version     prints the version\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    print_usage(args.empty() ? std::cerr : std::cout);
+    return args.empty() ? 2 : 0;
+  }
+  if (args[0] == "version" || args[0] == "--version") {
+    std::cout << "lmp " << lmp::version_string << "\n";
+    return 0;
+  }
+  for (const auto& e : commands()) {
+    Command c = e.make();
+    if (c.name() != args[0]) continue;
+    const std::vector<std::string> rest(args.begin() + 1, args.end());
+    for (const auto& a : rest) {
+      if (a == "--help" || a == "-h") {
+        std::cout << c.help();
+        return 0;
+      }
+    }
+    try {
+      c.parse(rest);
+      return e.run(c);
+    } catch (const lmp::Error& error) {
+      std::cerr << "error: " << error.what() << "\n";
+      return 1;
+    } catch (const std::exception& error) {
+      std::cerr << "error: lmp " << c.name() << ": " << error.what() << "\n";
+      return 1;
+    }
+  }
+  std::cerr << "error: unknown command '" << args[0] << "'; run 'lmp --help' for the list\n";
+  return 2;
+}
