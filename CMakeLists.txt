@@ -13,6 +13,7 @@ option(LMP_BUILD_EXAMPLES   "Build lmp's examples"               ${PROJECT_IS_TO
 option(LMP_BUILD_BENCHMARKS "Build lmp's benchmarks"             ${PROJECT_IS_TOP_LEVEL})
 option(LMP_BUILD_TOOLS      "Build the lmp command line"         ${PROJECT_IS_TOP_LEVEL})
 option(LMP_INSTALL          "Generate lmp's install rules"       ${PROJECT_IS_TOP_LEVEL})
+option(LMP_ENABLE_ASSERTIONS "Turn on LMP_ASSERT (internal invariants)" OFF)
 option(LMP_WERROR           "Treat warnings in lmp's own targets as errors" OFF)
 set(LMP_SANITIZE "" CACHE STRING "Sanitizers for lmp's own targets, e.g. address,undefined")
 
@@ -24,6 +25,9 @@ file(GLOB_RECURSE lmp_headers CONFIGURE_DEPENDS include/lmp/*.hpp)
 target_sources(lmp INTERFACE FILE_SET HEADERS BASE_DIRS include FILES ${lmp_headers})
 target_compile_features(lmp INTERFACE cxx_std_20)
 target_link_libraries(lmp INTERFACE Eigen3::Eigen nanoflann::nanoflann lmp::stb)
+if(LMP_ENABLE_ASSERTIONS)
+  target_compile_definitions(lmp INTERFACE LMP_ENABLE_ASSERTIONS)
+endif()
 # Each public header must compile on its own: target all_verify_interface_header_sets.
 set_property(TARGET lmp PROPERTY VERIFY_INTERFACE_HEADER_SETS ${PROJECT_IS_TOP_LEVEL})
 

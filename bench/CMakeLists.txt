@@ -7,6 +7,7 @@ endif()
 function(lmp_add_benchmark name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE lmp::lmp lmp_warnings benchmark::benchmark_main)
-  target_compile_options(${name} PRIVATE -O3 -march=native)
+  # GCC 12 warns falsely inside its own AVX-512 intrinsics once Eigen's kernels are inlined.
+  target_compile_options(${name} PRIVATE -O3 -march=native $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 endfunction()
 lmp_add_benchmark(bench_terrain)

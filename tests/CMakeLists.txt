@@ -1,5 +1,4 @@
 find_package(doctest 2.4 REQUIRED)   # Debian: doctest-dev
-include(doctest)
 
 add_library(lmp_test_main OBJECT main.cpp)
 target_link_libraries(lmp_test_main PUBLIC doctest::doctest)
@@ -10,8 +9,9 @@ function(lmp_add_test_folder folder)
   add_executable(lmp_tests_${folder} ${sources})
   target_link_libraries(lmp_tests_${folder} PRIVATE lmp::lmp lmp_warnings lmp_test_main)
   target_include_directories(lmp_tests_${folder} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  doctest_discover_tests(lmp_tests_${folder} TEST_PREFIX "${folder}: "
-                         PROPERTIES ENVIRONMENT "${ARGN}")
+  # One CTest test per folder; doctest reports each failing case and its captured values.
+  add_test(NAME "${folder}" COMMAND lmp_tests_${folder})
+  set_tests_properties("${folder}" PROPERTIES ENVIRONMENT "${ARGN}")
 endfunction()
 
 # Debian's numpy lives with Debian's python; prefer it over any other python3 on PATH.

@@ -1,0 +1,106 @@
+#!/usr/bin/env bash
+# The lmp command line: the jobs work, and every bad input gets a one-line message naming the
+# problem, a non-zero exit, and leaves existing outputs untouched.
+# usage: test_cli.sh path/to/lmp
+set -u
+lmp=$1
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+passed=0
+failed=0
+
+ok() { passed=$((passed + 1)); }
+bad() { failed=$((failed + 1)); echo "FAILED: $*"; }
+
+# expect_success DESCRIPTION COMMAND...
+expect_success() {
+  local what=$1; shift
+  if "$@" >"$dir/out" 2>"$dir/err"; then ok; else bad "$what: exit $? ($(cat "$dir/err"))"; fi
+}
+
+# expect_error DESCRIPTION MESSAGE-FRAGMENT COMMAND...: non-zero exit, one line on stderr
+# containing the fragment, no crash (exit codes above 125 mean a signal or sanitizer abort).
+expect_error() {
+  local what=$1 fragment=$2; shift 2
+  "$@" >"$dir/out" 2>"$dir/err"
+  local code=$?
+  local lines
+  lines=$(wc -l <"$dir/err")
+  if [[ $code -eq 0 ]]; then bad "$what: exit 0, expected an error"; return; fi
+  if [[ $code -gt 125 ]]; then bad "$what: crashed with exit $code: $(cat "$dir/err")"; return; fi
+  if [[ $lines -ne 1 ]]; then bad "$what: expected one line on stderr, got $lines: $(cat "$dir/err")"; return; fi
+  if ! grep -qF -- "$fragment" "$dir/err"; then bad "$what: message lacks '$fragment': $(cat "$dir/err")"; return; fi
+  ok
+}
+
+# --- the jobs work -------------------------------------------------------------------------
+expect_success "help" "$lmp" --help
+grep -q "terrain" "$dir/out" && ok || bad "help lists the terrain command"
+expect_success "terrain help" "$lmp" terrain --help
+grep -q -- "--max-height" "$dir/out" && ok || bad "terrain help lists --max-height"
+expect_success "version" "$lmp" version
+for family in bumps holes slope_rocks steps rails bars; do
+  expect_success "terrain $family" "$lmp" terrain --family "$family" --seed 3 --size 4 --cells 100 \
+    --out "$dir/$family.npy" --picture "$dir/$family-picture.png"
+  [[ -s "$dir/$family.npy" && -s "$dir/$family-picture.png" ]] && ok || bad "terrain $family wrote its files"
+done
+expect_success "terrain png" "$lmp" terrain --family steps --size 4 --cells 100 --max-height 0.3 --out "$dir/steps.png"
+expect_success "picture of a png" "$lmp" picture --map "$dir/steps.png" --resolution 0.04 --height-scale 0.3 --out "$dir/p1.png"
+expect_success "picture of an npy" "$lmp" picture --map "$dir/bumps.npy" --resolution=0.04 --out "$dir/p2.png"
+# Same seed, same terrain; another seed, another terrain.
+"$lmp" terrain --family bars --seed 3 --size 4 --cells 100 --out "$dir/again.npy" >/dev/null
+cmp -s "$dir/bars.npy" "$dir/again.npy" && ok || bad "the same seed gives the same file"
+"$lmp" terrain --family bars --seed 4 --size 4 --cells 100 --out "$dir/other.npy" >/dev/null
+cmp -s "$dir/bars.npy" "$dir/other.npy" && bad "another seed gives another file" || ok
+
+# --- bad arguments ---------------------------------------------------------------------------
+"$lmp" >"$dir/out" 2>"$dir/err"
+[[ $? -eq 2 ]] && grep -q "usage: lmp <command>" "$dir/err" && ok || bad "no command prints the usage and exits 2"
+expect_error "unknown command" "unknown command 'plot'" "$lmp" plot
+expect_error "unknown family" "unknown terrain family 'dunes'" "$lmp" terrain --family dunes --out "$dir/x.npy"
+expect_error "unknown option" "unknown option '--colour'" "$lmp" terrain --colour red --out "$dir/x.npy"
+expect_error "missing value" "needs a value" "$lmp" terrain --out
+expect_error "nothing to write" "nothing to write" "$lmp" terrain
+expect_error "zero size" "--size' must be positive" "$lmp" terrain --size 0 --out "$dir/x.npy"
+expect_error "negative height" "--max-height' must be positive" "$lmp" terrain --max-height -1 --out "$dir/x.npy"
+expect_error "NaN size" "finite number" "$lmp" terrain --size nan --out "$dir/x.npy"
+expect_error "infinite size" "finite number" "$lmp" terrain --size inf --out "$dir/x.npy"
+expect_error "text cells" "needs an integer" "$lmp" terrain --cells many --out "$dir/x.npy"
+expect_error "zero cells" "--cells must be in" "$lmp" terrain --cells 0 --out "$dir/x.npy"
+expect_error "negative seed" "non-negative integer" "$lmp" terrain --seed -1 --out "$dir/x.npy"
+expect_error "bad output format" "unsupported heightmap format '.tif'" "$lmp" terrain --out "$dir/x.tif"
+expect_error "output folder missing" "cannot write" "$lmp" terrain --size 1 --cells 10 --out "$dir/none/x.npy"
+expect_error "missing required" "missing required option '--resolution'" "$lmp" picture --map "$dir/bumps.npy" --out "$dir/p.png"
+expect_error "zero resolution" "--resolution' must be positive" "$lmp" picture --map "$dir/bumps.npy" --resolution 0 --out "$dir/p.png"
+
+# --- bad files: the message names the file; the existing picture is not replaced ----------------
+cp "$dir/p2.png" "$dir/keep.png"
+picture_of() { "$lmp" picture --map "$1" --resolution 0.04 --out "$dir/keep.png"; }
+head -c 100 "$dir/bumps.npy" >"$dir/truncated.npy"
+expect_error "truncated npy" "truncated.npy: truncated" picture_of "$dir/truncated.npy"
+head -c 300 "$dir/steps.png" >"$dir/truncated.png"
+expect_error "truncated png" "truncated.png: corrupt PNG" picture_of "$dir/truncated.png"
+: >"$dir/empty.npy"
+expect_error "empty npy" "empty.npy: not an .npy file" picture_of "$dir/empty.npy"
+: >"$dir/empty.png"
+expect_error "empty png" "empty.png: not a PNG file" picture_of "$dir/empty.png"
+printf 'hello world, not a heightmap' >"$dir/text.npy"
+expect_error "corrupt npy" "not an .npy file" picture_of "$dir/text.npy"
+expect_error "missing file" "nowhere.npy: cannot open" picture_of "$dir/nowhere.npy"
+mkdir "$dir/folder.npy"
+expect_error "directory" "folder.npy: is a directory" picture_of "$dir/folder.npy"
+# An npy with a NaN height and one with the wrong dtype, written byte by byte.
+npy_header() {  # $1 = dict; a header of 118 bytes, so that the data start at byte 128
+  printf '\x93NUMPY\x01\x00\x76\x00%-117s\n' "$1"
+}
+{ npy_header "{'descr': '<f4', 'fortran_order': False, 'shape': (1, 2), }"; printf '\x00\x00\x00\x00\x00\x00\xc0\x7f'; } >"$dir/nan.npy"
+expect_error "NaN height" "row 0, column 1" picture_of "$dir/nan.npy"
+{ npy_header "{'descr': '<i4', 'fortran_order': False, 'shape': (1, 2), }"; printf '\x00\x00\x00\x00\x01\x00\x00\x00'; } >"$dir/int.npy"
+expect_error "int32 dtype" "unsupported dtype '<i4'" picture_of "$dir/int.npy"
+{ npy_header "{'descr': '<f4', 'fortran_order': False, 'shape': (0, 2), }"; } >"$dir/zero.npy"
+expect_error "zero-sized map" "zero-sized" picture_of "$dir/zero.npy"
+cmp -s "$dir/p2.png" "$dir/keep.png" && ok || bad "a failed command left the existing output untouched"
+ls "$dir" | grep -q '\.tmp-' && bad "a temporary file was left behind" || ok
+
+echo "$passed passed, $failed failed"
+[[ $failed -eq 0 ]]
