@@ -139,8 +139,8 @@ TEST_CASE("patch: a landmark appears ahead, left, right or behind as the robot t
 
 TEST_CASE("patch: bad geometry or pose raises lmp::Error") {
   const lmp::Heightmap map(lmp::HeightArray::Zero(4, 4), 0.1);
-  CHECK_THROWS_AS(lmp::extract_patch<4>(map, {0.2, 0.2}, 0.0, {.resolution = 0.0}), lmp::Error);
-  CHECK_THROWS_AS(lmp::extract_patch<4>(map, {0.2, 0.2}, 0.0, {.resolution = -1}), lmp::Error);
-  CHECK_THROWS_AS(lmp::extract_patch<4>(map, {NAN, 0.2}, 0.0, {.resolution = 0.1}), lmp::Error);
-  CHECK_THROWS_AS(lmp::extract_patch<4>(map, {0.2, 0.2}, INFINITY, {.resolution = 0.1}), lmp::Error);
+  CHECK_THROWS_AS((void)lmp::extract_patch<4>(map, {0.2, 0.2}, 0.0, {.resolution = 0.0}), lmp::Error);
+  CHECK_THROWS_AS((void)lmp::extract_patch<4>(map, {0.2, 0.2}, 0.0, {.resolution = -1}), lmp::Error);
+  CHECK_THROWS_AS((void)lmp::extract_patch<4>(map, {NAN, 0.2}, 0.0, {.resolution = 0.1}), lmp::Error);
+  CHECK_THROWS_AS((void)lmp::extract_patch<4>(map, {0.2, 0.2}, INFINITY, {.resolution = 0.1}), lmp::Error);
 }

@@ -55,7 +55,9 @@ TEST_CASE("simplex noise: bounded, zero-mean, continuous, seeded") {
 }
 
 TEST_CASE("terrain families: size, range, determinism for every family") {
-  for (const auto& [family, name] : lmp::terrain_family_names) {
+  for (const auto& entry : lmp::terrain_family_names) {
+    const lmp::TerrainFamily family = entry.first;
+    const std::string_view name = entry.second;  // clang 14 cannot capture structured bindings
     CAPTURE(name);
     const lmp::TerrainParameters p{.family = family, .size = 6, .cells = 240, .max_height = 0.4, .seed = 8};
     const lmp::Heightmap map = lmp::generate_terrain(p);

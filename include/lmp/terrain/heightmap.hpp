@@ -88,6 +88,25 @@ class Heightmap {
     return bottom + fv * (top - bottom);
   }
 
+  /// True if sample_grid(u, v) needs no clamping: 0 <= u < cols - 1 and 0 <= v < rows - 1.
+  [[nodiscard]] bool grid_interior(double u, double v) const {
+    return u >= 0 && v >= 0 && u < static_cast<double>(cols() - 1) && v < static_cast<double>(rows() - 1);
+  }
+
+  /// sample_grid without clamping, for points where grid_interior(u, v) holds (the fast path
+  /// of patch extraction).
+  [[nodiscard]] float sample_grid_interior(double u, double v) const {
+    const auto c0 = static_cast<Eigen::Index>(u);
+    const auto r0 = static_cast<Eigen::Index>(v);
+    const auto fu = static_cast<float>(u - static_cast<double>(c0));
+    const auto fv = static_cast<float>(v - static_cast<double>(r0));
+    const float* row0 = heights_.data() + r0 * cols() + c0;
+    const float* row1 = row0 + cols();
+    const float bottom = row0[0] + fu * (row0[1] - row0[0]);
+    const float top = row1[0] + fu * (row1[1] - row1[0]);
+    return bottom + fv * (top - bottom);
+  }
+
  private:
   HeightArray heights_;
   double resolution_;

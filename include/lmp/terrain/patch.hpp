@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include <lmp/error.hpp>
 #include <lmp/terrain/heightmap.hpp>
@@ -50,13 +51,30 @@ void extract_patch(const Heightmap& map, const Eigen::Vector2d& position, double
   const double v0 = (position.y() - map.origin().y()) / map.resolution() - 0.5;
   constexpr int half = Size / 2;
   const float centre = geometry.subtract_centre_height ? map.sample_grid(u0, v0) : 0.0f;
-  for (int i = 0; i < Size; ++i) {
-    const double ahead = half - 1 - i;
-    for (int j = 0; j < Size; ++j) {
-      const double right = j - half;
-      out(i, j) = map.sample_grid(u0 + ahead * fu + right * nu, v0 + ahead * fv + right * nv) -
-                  centre;
+  const auto pixel = [&](int i, int j) {  // grid coordinates of pixel (i, j)
+    const double ahead = half - 1 - i, right = j - half;
+    return std::pair(u0 + ahead * fu + right * nu, v0 + ahead * fv + right * nv);
+  };
+  // The pixels are an affine image of a square: if its corners need no clamping, none does.
+  bool interior = true;
+  for (const int i : {0, Size - 1}) {
+    for (const int j : {0, Size - 1}) {
+      const auto [u, v] = pixel(i, j);
+      interior = interior && map.grid_interior(u, v);
     }
+  }
+  const auto fill = [&](auto sample) {
+    for (int i = 0; i < Size; ++i) {
+      for (int j = 0; j < Size; ++j) {
+        const auto [u, v] = pixel(i, j);
+        out(i, j) = sample(u, v) - centre;
+      }
+    }
+  };
+  if (interior) {
+    fill([&](double u, double v) { return map.sample_grid_interior(u, v); });
+  } else {
+    fill([&](double u, double v) { return map.sample_grid(u, v); });
   }
 }
 
