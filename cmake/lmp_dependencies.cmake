@@ -14,6 +14,9 @@ endif()
 if(NOT TARGET nanoflann::nanoflann)
   lmp_find_dependency(nanoflann 1.4 CONFIG)      # Debian: libnanoflann-dev
 endif()
+if(NOT TARGET nlohmann_json::nlohmann_json)
+  lmp_find_dependency(nlohmann_json 3.10 CONFIG) # Debian: nlohmann-json3-dev (safetensors headers)
+endif()
 # stb ships no CMake package. lmp compiles the few stb functions it uses into the including
 # translation unit as static functions (lmp/detail/stb.hpp), so it needs the headers only.
 if(NOT TARGET lmp::stb)

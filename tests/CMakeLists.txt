@@ -20,10 +20,21 @@ find_program(LMP_DEBIAN_PYTHON python3)
 lmp_add_test_folder(space)
 lmp_add_test_folder(terrain)
 lmp_add_test_folder(io "LMP_PYTHON=${LMP_DEBIAN_PYTHON}")
+lmp_add_test_folder(nn)
+
+# A stack of layers whose shapes do not chain must fail to compile, with a readable message.
+add_test(NAME "nn: mismatched layers do not compile"
+         COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${PROJECT_SOURCE_DIR}/include
+                 -I${EIGEN3_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/nn/mismatched_sequential.cpp)
+set_tests_properties("nn: mismatched layers do not compile" PROPERTIES
+                     PASS_REGULAR_EXPRESSION "output shape differs from the next layer's input shape")
 
 if(TARGET lmp_cli)
   add_test(NAME "tools: lmp command line" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_cli.sh
                                                   $<TARGET_FILE:lmp_cli>)
+  # lmp predict against PyTorch (Debian python3-torch, installed by scripts/setup).
+  add_test(NAME "nn: agreement with PyTorch"
+           COMMAND ${LMP_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/nn/torch_agreement.py $<TARGET_FILE:lmp_cli>)
 endif()
 
 # Packaging: a consumer finds an installed lmp with find_package, another adds the source tree.

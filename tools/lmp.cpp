@@ -11,6 +11,9 @@
 #include <vector>
 
 #include <lmp/error.hpp>
+#include <lmp/io/npy.hpp>
+#include <lmp/nn/architectures.hpp>
+#include <lmp/nn/weights.hpp>
 #include <lmp/terrain/heightmap_io.hpp>
 #include <lmp/terrain/terrain_families.hpp>
 #include <lmp/version.hpp>
@@ -98,13 +101,72 @@ int run_picture(const Command& c) {
   return 0;
 }
 
+Command predict_command() {
+  Command c("predict", "Runs a local-motion network on patches and motion inputs: for each row, the\n"
+                       "success probability and the regression output (duration or distance).\n"
+                       "The architecture (DiffDriveNet or RoverNet) comes from the weight file.");
+  c.required("weights", "W.safetensors", "network weights")
+      .required("patches", "P.npy", "float32 [N, S, S] robot-centred patches (S = 80 or 100)")
+      .required("inputs", "U.npy", "float32 [N, 2] motions: (v, omega) or target (x, y)")
+      .required("out", "Y.npy", "float32 [N, 2] output: (success probability, regression)");
+  return c;
+}
+
+template <class Net>
+int run_predict_with(const Command& c, const lmp::nn::Safetensors& weights) {
+  Net net;
+  lmp::nn::load_weights(net, weights, c.text("weights"));
+  const lmp::NpyArray patches = lmp::read_npy(c.text("patches"));
+  const lmp::NpyArray inputs = lmp::read_npy(c.text("inputs"));
+  constexpr auto size = std::size_t(Net::patch_size);
+  if (patches.shape.size() != 3 || patches.shape[1] != size || patches.shape[2] != size) {
+    throw lmp::Error(c.text("patches") + ": shape " + lmp::nn::detail::shape_text(patches.shape) + ", expected [N, " +
+                     std::to_string(size) + ", " + std::to_string(size) + "] for " + std::string(Net::Arch::name));
+  }
+  const std::size_t n = patches.shape[0];
+  if (inputs.shape.size() != 2 || inputs.shape[0] != n || inputs.shape[1] != std::size_t(Net::motion_size)) {
+    throw lmp::Error(c.text("inputs") + ": shape " + lmp::nn::detail::shape_text(inputs.shape) + ", expected [" +
+                     std::to_string(n) + ", " + std::to_string(Net::motion_size) + "] to match the patches");
+  }
+  for (const auto* array : {&patches, &inputs}) {
+    for (std::size_t i = 0; i < array->data.size(); ++i) {
+      if (!std::isfinite(array->data[i])) {
+        throw lmp::Error((array == &patches ? c.text("patches") : c.text("inputs")) + ": non-finite value at flat index " +
+                         std::to_string(i));
+      }
+    }
+  }
+  typename Net::Workspace ws;
+  std::vector<float> out(2 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const typename Net::Motion m = Eigen::Map<const typename Net::Motion>(inputs.data.data() + k * Net::motion_size);
+    const auto e = net.evaluate(patches.data.data() + k * Net::patch_values, m, ws);
+    out[2 * k] = e.success;
+    out[2 * k + 1] = e.regression;
+  }
+  const std::size_t shape[] = {n, 2};
+  lmp::write_npy(c.text("out"), shape, out);
+  std::cout << "wrote " << c.text("out") << ": " << n << " estimates from " << Net::Arch::name << "\n";
+  return 0;
+}
+
+int run_predict(const Command& c) {
+  const lmp::nn::Safetensors weights = lmp::nn::read_safetensors(c.text("weights"));
+  const std::string architecture = lmp::nn::architecture_of(weights);
+  if (architecture == lmp::nn::DiffDriveNetArch::name) return run_predict_with<lmp::nn::DiffDriveNet<float>>(c, weights);
+  if (architecture == lmp::nn::RoverNetArch::name) return run_predict_with<lmp::nn::RoverNet<float>>(c, weights);
+  throw lmp::Error(c.text("weights") + ": unknown architecture '" + architecture +
+                   "' in the metadata; expected DiffDriveNet or RoverNet");
+}
+
 struct Entry {
   Command (*make)();
   int (*run)(const Command&);
 };
 
 const std::vector<Entry>& commands() {
-  static const std::vector<Entry> list = {{terrain_command, run_terrain}, {picture_command, run_picture}};
+  static const std::vector<Entry> list = {
+      {terrain_command, run_terrain}, {picture_command, run_picture}, {predict_command, run_predict}};
   return list;
 }
 

@@ -19,4 +19,9 @@
 #include <lmp/terrain/simplex_noise.hpp>
 #include <lmp/terrain/terrain_families.hpp>
 #include <lmp/version.hpp>
+#include <lmp/nn/architectures.hpp>
+#include <lmp/nn/concepts.hpp>
+#include <lmp/nn/local_motion_net.hpp>
+#include <lmp/nn/safetensors.hpp>
+#include <lmp/nn/weights.hpp>
 #include <lmp/viz/hillshade.hpp>

@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+#pragma once
+
+#include <array>
+#include <string_view>
+
+#include <lmp/nn/activation.hpp>
+#include <lmp/nn/conv2d.hpp>
+#include <lmp/nn/linear.hpp>
+#include <lmp/nn/local_motion_net.hpp>
+#include <lmp/nn/sequential.hpp>
+
+namespace lmp::nn {
+
+namespace detail {
+/// conv K x K (stride 1) -> ReLU -> max-pool 2 x 2 stride 2, as types.
+template <class In, int OutC, int K>
+struct ConvBlock {
+  using Conv = Conv2d<In, OutC, K>;
+  using Act = Relu<typename Conv::Out>;
+  using Pool = MaxPool2d<typename Conv::Out, 2, 2>;
+  using Out = typename Pool::Out;
+};
+}  // namespace detail
+
+/// The published Mighty Thymio network (Guzzi et al. 2020, supplementary code), exactly:
+/// 80 x 80 patch -> 4 x [conv 2x2 -> ReLU -> max-pool 2x2] with 10, 10, 8, 6 filters
+/// (80 -> 79 -> 39 -> 38 -> 19 -> 18 -> 9 -> 8 -> 4) -> flatten 96 -> fc 64 -> ReLU = features;
+/// head concat(features, (v, omega)) -> 64 -> ReLU -> dropout 0.2 -> 32 -> ReLU -> success 2,
+/// regression 1 (distance travelled). 13,661 parameters.
+struct DiffDriveNetArch {
+  static constexpr std::string_view name = "DiffDriveNet";
+  static constexpr int patch_size = 80;
+  static constexpr int motion_size = 2;  // (v, omega)
+  using B1 = detail::ConvBlock<Shape<1, 80, 80>, 10, 2>;
+  using B2 = detail::ConvBlock<B1::Out, 10, 2>;
+  using B3 = detail::ConvBlock<B2::Out, 8, 2>;
+  using B4 = detail::ConvBlock<B3::Out, 6, 2>;
+  using Trunk = Sequential<B1::Conv, B1::Act, B1::Pool, B2::Conv, B2::Act, B2::Pool, B3::Conv, B3::Act, B3::Pool,
+                           B4::Conv, B4::Act, B4::Pool, Flatten<B4::Out>, Linear<96, 64>, Relu<Shape<64>>>;
+  static constexpr std::array<std::string_view, 5> trunk_names{"conv1", "conv2", "conv3", "conv4", "fc"};
+  static constexpr int hidden1 = 64;
+  static constexpr int hidden2 = 32;
+  static constexpr int head_dropout_percent = 20;
+};
+
+/// The rover's network, after the paper's Fig. 5: 100 x 100 patch (2 cm, centre height
+/// subtracted) -> 4 x [conv 3x3 -> ReLU -> max-pool 2x2] with 16, 16, 32, 32 filters
+/// (100 -> 98 -> 49 -> 47 -> 23 -> 21 -> 10 -> 8 -> 4) -> flatten 512 -> dropout 0.2 -> fc 64
+/// -> ReLU = features; head concat(features, target (x forward, y left) in metres) -> 64 ->
+/// ReLU -> dropout 0.2 -> 32 -> ReLU -> success 2, regression 1 (duration).
+///
+/// Pooling: a 2x2 max-pool after every convolution, as in the Thymio network. It quarters the
+/// work of each following layer (18 MFLOP per patch instead of ~150 MFLOP with stride-1
+/// convolutions only), keeps the strongest response of obstacles a few centimetres wide
+/// (averaging would dilute a 4 cm rail), and leaves a 4 x 4 x 32 map small enough for one
+/// dense layer. The target joins the features directly, as (v, omega) does in the Thymio
+/// network, instead of through its own dense layer: the head's two hidden layers model it, and
+/// a planner's per-motion cost stays one small product.
+struct RoverNetArch {
+  static constexpr std::string_view name = "RoverNet";
+  static constexpr int patch_size = 100;
+  static constexpr int motion_size = 2;  // target (x, y) in the robot frame
+  using B1 = detail::ConvBlock<Shape<1, 100, 100>, 16, 3>;
+  using B2 = detail::ConvBlock<B1::Out, 16, 3>;
+  using B3 = detail::ConvBlock<B2::Out, 32, 3>;
+  using B4 = detail::ConvBlock<B3::Out, 32, 3>;
+  using Trunk = Sequential<B1::Conv, B1::Act, B1::Pool, B2::Conv, B2::Act, B2::Pool, B3::Conv, B3::Act, B3::Pool,
+                           B4::Conv, B4::Act, B4::Pool, Flatten<B4::Out>, Dropout<Shape<512>, 20>, Linear<512, 64>,
+                           Relu<Shape<64>>>;
+  static constexpr std::array<std::string_view, 5> trunk_names{"conv1", "conv2", "conv3", "conv4", "fc"};
+  static constexpr int hidden1 = 64;
+  static constexpr int hidden2 = 32;
+  static constexpr int head_dropout_percent = 20;
+};
+
+template <class T = float>
+using DiffDriveNet = LocalMotionNet<DiffDriveNetArch, T>;
+template <class T = float>
+using RoverNet = LocalMotionNet<RoverNetArch, T>;
+
+}  // namespace lmp::nn
