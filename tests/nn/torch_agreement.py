@@ -50,6 +50,43 @@ with tempfile.TemporaryDirectory() as tmp:
             failures += not ok
             print(f"{net.architecture} batch {n:2d}: max abs error {error:.2e} (p spread {spread:.3f}, transposed patch moves it {sensitivity:.1e})"
                   f" {'ok' if ok else 'FAILED'}")
+    # Bad input to lmp predict: one line naming the problem, a non-zero exit, no output file.
+    net = lmp_nets.DiffDriveNet()
+    weights = os.path.join(tmp, "d.safetensors")
+    lmp_nets.save_safetensors(net, weights)
+    good_p, good_u = os.path.join(tmp, "gp.npy"), os.path.join(tmp, "gu.npy")
+    np.save(good_p, np.zeros((3, 80, 80), np.float32))
+    np.save(good_u, np.zeros((3, 2), np.float32))
+
+    def bad(name, array):
+        path = os.path.join(tmp, name)
+        np.save(path, array)
+        return path
+
+    truncated = os.path.join(tmp, "truncated.safetensors")
+    with open(weights, "rb") as f, open(truncated, "wb") as g:
+        g.write(f.read()[:-100])
+    nan_inputs = np.zeros((3, 2), np.float32)
+    nan_inputs[1, 1] = np.nan
+    cases = [
+        ("wrong patch size", weights, bad("p100.npy", np.zeros((3, 100, 100), np.float32)), good_u,
+         "expected [N, 80, 80] for DiffDriveNet"),
+        ("rows differ", weights, good_p, bad("u4.npy", np.zeros((4, 2), np.float32)), "expected [3, 2]"),
+        ("NaN input", weights, good_p, bad("unan.npy", nan_inputs), "non-finite value at flat index 3"),
+        ("int patches", weights, bad("pint.npy", np.zeros((3, 80, 80), np.int32)), good_u, "unsupported dtype"),
+        ("missing weights", os.path.join(tmp, "none.safetensors"), good_p, good_u, "cannot open"),
+        ("truncated weights", truncated, good_p, good_u, "truncated"),
+    ]
+    out = os.path.join(tmp, "never.npy")
+    for what, w, p, u, fragment in cases:
+        run = subprocess.run([lmp, "predict", "--weights", w, "--patches", p, "--inputs", u, "--out", out],
+                             capture_output=True, text=True)
+        lines = run.stderr.strip().splitlines()
+        ok = run.returncode not in (0,) and run.returncode < 126 and len(lines) == 1 and fragment in lines[0] \
+            and not os.path.exists(out)
+        failures += not ok
+        print(f"predict with {what}: {'ok' if ok else 'FAILED'} ({run.returncode}: {run.stderr.strip()})")
+    checks = 6 + len(cases)
 print(f"worst error {worst:.2e}, tolerance {TOLERANCE:.0e}")
-print(f"{6 - failures} passed, {failures} failed")
+print(f"{checks - failures} passed, {failures} failed")
 sys.exit(1 if failures else 0)

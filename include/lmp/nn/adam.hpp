@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <span>
+#include <stdexcept>
+#include <vector>
+
+namespace lmp::nn {
+
+/// Adam's hyper-parameters (Kingma & Ba 2015; the defaults of PyTorch and Keras).
+struct AdamParams {
+  double learning_rate = 1e-3;
+  double beta1 = 0.9;
+  double beta2 = 0.999;
+  double epsilon = 1e-8;
+};
+
+/// The Adam optimiser over a flat parameter vector, with bias correction (Algorithm 1 of the paper).
+class Adam {
+ public:
+  explicit Adam(std::size_t size, AdamParams params = {}) : params_(params), m_(size, 0.0), v_(size, 0.0) {}
+
+  /// One step: params -= lr m_hat / (sqrt(v_hat) + eps).
+  template <class T>
+  void step(std::span<T> parameters, std::span<const T> gradient) {
+    if (parameters.size() != m_.size() || gradient.size() != m_.size()) {
+      throw std::invalid_argument("Adam::step: parameter and gradient sizes differ from the optimiser's");
+    }
+    ++t_;
+    const double c1 = 1 - std::pow(params_.beta1, double(t_));
+    const double c2 = 1 - std::pow(params_.beta2, double(t_));
+    for (std::size_t i = 0; i < m_.size(); ++i) {
+      const double g = double(gradient[i]);
+      m_[i] = params_.beta1 * m_[i] + (1 - params_.beta1) * g;
+      v_[i] = params_.beta2 * v_[i] + (1 - params_.beta2) * g * g;
+      parameters[i] -= T(params_.learning_rate * (m_[i] / c1) / (std::sqrt(v_[i] / c2) + params_.epsilon));
+    }
+  }
+
+  [[nodiscard]] long steps() const noexcept { return t_; }
+
+ private:
+  AdamParams params_;
+  std::vector<double> m_;
+  std::vector<double> v_;
+  long t_ = 0;
+};
+
+}  // namespace lmp::nn
