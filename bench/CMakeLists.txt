@@ -8,6 +8,18 @@ function(lmp_add_benchmark name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE lmp::lmp lmp_warnings benchmark::benchmark_main)
   # GCC 12 warns falsely inside its own AVX-512 intrinsics once Eigen's kernels are inlined.
-  target_compile_options(${name} PRIVATE -O3 -march=native $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+  target_compile_options(${name} PRIVATE -O3 -march=native
+                         "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized;-Wno-uninitialized>")
 endfunction()
 lmp_add_benchmark(bench_terrain)
+lmp_add_benchmark(bench_nn)
+
+# LibTorch as the baseline of bench_nn, built only when found (Debian: libtorch-dev).
+find_package(Torch QUIET CONFIG)
+if(Torch_FOUND)
+  target_link_libraries(bench_nn PRIVATE ${TORCH_LIBRARIES})
+  target_compile_definitions(bench_nn PRIVATE LMP_BENCH_LIBTORCH)
+  message(STATUS "lmp: bench_nn compares against LibTorch ${Torch_VERSION}")
+else()
+  message(STATUS "lmp: LibTorch not found (apt-get install libtorch-dev); bench_nn runs without it")
+endif()

@@ -17,6 +17,7 @@ struct Relu {
   using Out = S;
   static constexpr std::size_t parameter_count = 0;
   static constexpr std::size_t scratch_size = 0;
+  static constexpr std::size_t flops = 0;
   static std::vector<TensorSpec> tensors() { return {}; }
 
   template <class T>
@@ -37,6 +38,7 @@ struct Flatten {
   using Out = Shape<int(S::size)>;
   static constexpr std::size_t parameter_count = 0;
   static constexpr std::size_t scratch_size = 0;
+  static constexpr std::size_t flops = 0;
   static std::vector<TensorSpec> tensors() { return {}; }
 
   template <class T>
@@ -60,6 +62,7 @@ struct Dropout {
   static constexpr double probability = P / 100.0;
   static constexpr std::size_t parameter_count = 0;
   static constexpr std::size_t scratch_size = S::size;
+  static constexpr std::size_t flops = 0;
   static std::vector<TensorSpec> tensors() { return {}; }
 
   template <class T>

@@ -14,12 +14,14 @@
 namespace lmp::nn {
 
 namespace detail {
-/// conv K x K (stride 1) -> ReLU -> max-pool 2 x 2 stride 2, as types.
+/// conv K x K (stride 1) -> ReLU -> max-pool 2 x 2 stride 2, as types. The ReLU runs after
+/// the pooling: max and ReLU commute (ReLU is monotone), so the values and gradients are
+/// exactly those of the published order, at a quarter of the ReLU's work.
 template <class In, int OutC, int K>
 struct ConvBlock {
   using Conv = Conv2d<In, OutC, K>;
-  using Act = Relu<typename Conv::Out>;
   using Pool = MaxPool2d<typename Conv::Out, 2, 2>;
+  using Act = Relu<typename Pool::Out>;
   using Out = typename Pool::Out;
 };
 }  // namespace detail
@@ -37,8 +39,8 @@ struct DiffDriveNetArch {
   using B2 = detail::ConvBlock<B1::Out, 10, 2>;
   using B3 = detail::ConvBlock<B2::Out, 8, 2>;
   using B4 = detail::ConvBlock<B3::Out, 6, 2>;
-  using Trunk = Sequential<B1::Conv, B1::Act, B1::Pool, B2::Conv, B2::Act, B2::Pool, B3::Conv, B3::Act, B3::Pool,
-                           B4::Conv, B4::Act, B4::Pool, Flatten<B4::Out>, Linear<96, 64>, Relu<Shape<64>>>;
+  using Trunk = Sequential<B1::Conv, B1::Pool, B1::Act, B2::Conv, B2::Pool, B2::Act, B3::Conv, B3::Pool, B3::Act,
+                           B4::Conv, B4::Pool, B4::Act, Flatten<B4::Out>, Linear<96, 64>, Relu<Shape<64>>>;
   static constexpr std::array<std::string_view, 5> trunk_names{"conv1", "conv2", "conv3", "conv4", "fc"};
   static constexpr int hidden1 = 64;
   static constexpr int hidden2 = 32;
@@ -66,8 +68,8 @@ struct RoverNetArch {
   using B2 = detail::ConvBlock<B1::Out, 16, 3>;
   using B3 = detail::ConvBlock<B2::Out, 32, 3>;
   using B4 = detail::ConvBlock<B3::Out, 32, 3>;
-  using Trunk = Sequential<B1::Conv, B1::Act, B1::Pool, B2::Conv, B2::Act, B2::Pool, B3::Conv, B3::Act, B3::Pool,
-                           B4::Conv, B4::Act, B4::Pool, Flatten<B4::Out>, Dropout<Shape<512>, 20>, Linear<512, 64>,
+  using Trunk = Sequential<B1::Conv, B1::Pool, B1::Act, B2::Conv, B2::Pool, B2::Act, B3::Conv, B3::Pool, B3::Act,
+                           B4::Conv, B4::Pool, B4::Act, Flatten<B4::Out>, Dropout<Shape<512>, 20>, Linear<512, 64>,
                            Relu<Shape<64>>>;
   static constexpr std::array<std::string_view, 5> trunk_names{"conv1", "conv2", "conv3", "conv4", "fc"};
   static constexpr int hidden1 = 64;

@@ -55,6 +55,7 @@ concept Layer = requires(const double* cp, double* p, Mode mode) {
   requires is_shape_v<typename L::Out>;
   { L::parameter_count } -> std::convertible_to<std::size_t>;
   { L::scratch_size } -> std::convertible_to<std::size_t>;
+  { L::flops } -> std::convertible_to<std::size_t>;  // multiply-adds x 2 per forward pass
   { L::template forward<double>(cp, cp, p, p, mode) };
   { L::template backward<double>(cp, cp, cp, cp, p, p, p) };
   { L::tensors() } -> std::same_as<std::vector<TensorSpec>>;

@@ -13,8 +13,12 @@ namespace lmp::nn {
 /// 2-D convolution with a square K x K kernel, stride S and no padding ("valid"), as PyTorch's
 /// nn.Conv2d: weight [OutC, InC, K, K], bias [OutC].
 ///
-/// It runs as one matrix product: the input is unfolded into a (InC K K) x (Ho Wo) matrix
-/// (im2col, in the scratch space), multiplied by the weight matrix [OutC, InC K K].
+/// Forward, stride 1: a direct convolution over "wide" rows. Computing every output row at the
+/// input's full width W (the last K - 1 columns are discarded) makes the input offset of each
+/// kernel tap the same for all pixels, so each tap is one multiply-add of a contiguous run of
+/// input into a register block of output channels x pixels, with no unfolding and no packing.
+/// Other strides unfold the input (im2col) and multiply by the weight matrix. Backward always
+/// uses the unfolding.
 template <class InShape, int OutChannels, int K, int S = 1>
 struct Conv2d {
   static_assert(K >= 1 && S >= 1, "nn::Conv2d: kernel and stride must be positive");
@@ -29,7 +33,14 @@ struct Conv2d {
   using Out = Shape<OutChannels, out_height, out_width>;
   static constexpr std::size_t weight_count = std::size_t(OutChannels) * patch;
   static constexpr std::size_t parameter_count = weight_count + OutChannels;
-  static constexpr std::size_t scratch_size = std::size_t(patch) * pixels;
+  // Output channels and pixels computed together by the direct kernel (held in registers).
+  static constexpr int channel_block = OutChannels % 8 == 0 ? 8 : OutChannels % 6 == 0 ? 6
+                                     : OutChannels % 5 == 0 ? 5 : OutChannels % 4 == 0 ? 4
+                                     : OutChannels % 2 == 0 ? 2 : 1;
+  static constexpr int pixel_block = 32;
+  static constexpr int wide_pixels = out_height * InShape::width;
+  static constexpr std::size_t scratch_size = S == 1 ? 0 : std::size_t(patch) * pixels;
+  static constexpr std::size_t flops = 2 * weight_count * pixels;  ///< multiply-adds x 2
 
   static std::vector<TensorSpec> tensors() {
     return {{"weight", {std::size_t(OutChannels), std::size_t(in_channels), std::size_t(K), std::size_t(K)}, 0},
@@ -38,6 +49,67 @@ struct Conv2d {
 
   template <class T>
   using Matrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+  /// The stride-1 forward pass over wide rows.
+  template <class T>
+  static void direct(const T* params, const T* in, T* out) {
+    constexpr int plane = InShape::height * InShape::width;
+    constexpr int W = InShape::width;
+    const T* bias = params + weight_count;
+    // A pixel block may run past the input's end (only through discarded columns, or past the
+    // last block): those blocks take the bounds-checked path.
+    constexpr int safe_end = int(In::size) - ((K - 1) * W + (K - 1) + (in_channels - 1) * plane);
+    for (int o0 = 0; o0 < OutChannels; o0 += channel_block) {
+      for (int p0 = 0; p0 < wide_pixels; p0 += pixel_block) {
+        T acc[channel_block][pixel_block];
+        for (int ob = 0; ob < channel_block; ++ob) {
+          for (int i = 0; i < pixel_block; ++i) acc[ob][i] = bias[o0 + ob];
+        }
+        const int n = std::min(pixel_block, wide_pixels - p0);
+        if (n == pixel_block && p0 + pixel_block <= safe_end) {
+          for (int c = 0; c < in_channels; ++c) {
+            for (int ky = 0; ky < K; ++ky) {
+              for (int kx = 0; kx < K; ++kx) {
+                const T* src = in + c * plane + ky * W + kx + p0;
+                const T* w = params + (std::size_t(o0) * in_channels + std::size_t(c)) * K * K + ky * K + kx;
+                for (int ob = 0; ob < channel_block; ++ob) {
+                  const T wv = w[std::size_t(ob) * in_channels * K * K];
+                  for (int i = 0; i < pixel_block; ++i) acc[ob][i] += wv * src[i];
+                }
+              }
+            }
+          }
+        } else {
+          for (int i = 0; i < n; ++i) {
+            if ((p0 + i) % W >= out_width) continue;  // a discarded column: its taps leave the row
+            for (int c = 0; c < in_channels; ++c) {
+              for (int ky = 0; ky < K; ++ky) {
+                for (int kx = 0; kx < K; ++kx) {
+                  const T v = in[c * plane + ky * W + kx + p0 + i];
+                  for (int ob = 0; ob < channel_block; ++ob) {
+                    acc[ob][i] += params[((std::size_t(o0 + ob) * in_channels + std::size_t(c)) * K + ky) * K + kx] * v;
+                  }
+                }
+              }
+            }
+          }
+        }
+        // Store the block's pixels that are real outputs, skipping the discarded columns.
+        for (int i = 0; i < n;) {
+          const int y = (p0 + i) / W, x = (p0 + i) % W;
+          const int run = std::min(n - i, W - x);
+          if (x < out_width) {
+            const int keep = std::min(run, out_width - x);
+            for (int ob = 0; ob < channel_block; ++ob) {
+              std::copy(acc[ob] + i, acc[ob] + i + keep,
+                        out + (std::size_t(o0 + ob) * out_height + std::size_t(y)) * out_width + std::size_t(x));
+            }
+          }
+          i += run;
+        }
+      }
+    }
+  }
 
   /// cols(r = (c K + ky) K + kx, p = y Wo + x) = in(c, y S + ky, x S + kx).
   template <class T>
@@ -61,20 +133,24 @@ struct Conv2d {
   }
 
   template <class T>
-  static void forward(const T* params, const T* in, T* out, T* cols, Mode) {
-    unfold(in, cols);
-    const Eigen::Map<const Matrix<T>> w(params, OutChannels, patch);
-    const Eigen::Map<const Matrix<T>> x(cols, patch, pixels);
-    Eigen::Map<Matrix<T>> y(out, OutChannels, pixels);
-    y.noalias() = w * x;
-    y.colwise() += Eigen::Map<const Eigen::Matrix<T, OutChannels, 1>>(params + weight_count);
+  static void forward(const T* params, const T* in, T* out, T* scratch, Mode) {
+    if constexpr (S == 1) {
+      direct(params, in, out);
+    } else {
+      unfold(in, scratch);
+      const Eigen::Map<const Matrix<T>> w(params, OutChannels, patch);
+      const Eigen::Map<const Matrix<T>> x(scratch, patch, pixels);
+      Eigen::Map<Matrix<T>> y(out, OutChannels, pixels);
+      y.noalias() = w * x;
+      y.colwise() += Eigen::Map<const Eigen::Matrix<T, OutChannels, 1>>(params + weight_count);
+    }
   }
 
   template <class T>
-  static void backward(const T* params, const T*, const T*, const T* grad_out, T* grad_in, T* grad_params,
-                       T* cols) {
+  static void backward(const T* params, const T* in, const T*, const T* grad_out, T* grad_in, T* grad_params, T*) {
     const Eigen::Map<const Matrix<T>> g(grad_out, OutChannels, pixels);
-    const Eigen::Map<const Matrix<T>> unfolded(cols, patch, pixels);  // still holds forward's unfolding
+    Matrix<T> unfolded(patch, pixels);
+    unfold(in, unfolded.data());
     Eigen::Map<Matrix<T>>(grad_params, OutChannels, patch).noalias() += g * unfolded.transpose();
     Eigen::Map<Eigen::Matrix<T, OutChannels, 1>>(grad_params + weight_count) += g.rowwise().sum();
     if (!grad_in) return;
@@ -106,10 +182,24 @@ struct MaxPool2d {
   using Out = Shape<InShape::channels, out_height, out_width>;
   static constexpr std::size_t parameter_count = 0;
   static constexpr std::size_t scratch_size = 0;
+  static constexpr std::size_t flops = 0;
   static std::vector<TensorSpec> tensors() { return {}; }
 
   template <class T>
   static void forward(const T*, const T* in, T* out, T*, Mode) {
+    if constexpr (K == 2 && S == 2) {  // the common case, in one vectorisable pass
+      for (int c = 0; c < In::channels; ++c) {
+        for (int y = 0; y < out_height; ++y) {
+          const T* a = in + (std::size_t(c) * In::height + std::size_t(2 * y)) * In::width;
+          const T* b = a + In::width;
+          T* dst = out + (std::size_t(c) * out_height + y) * out_width;
+          for (int x = 0; x < out_width; ++x) {
+            dst[x] = std::max(std::max(a[2 * x], a[2 * x + 1]), std::max(b[2 * x], b[2 * x + 1]));
+          }
+        }
+      }
+      return;
+    }
     for (int c = 0; c < In::channels; ++c) {
       const T* plane = in + std::size_t(c) * In::height * In::width;
       for (int y = 0; y < out_height; ++y) {

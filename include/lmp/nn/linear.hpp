@@ -17,6 +17,7 @@ struct Linear {
   static constexpr std::size_t weight_count = std::size_t(InSize) * OutSize;
   static constexpr std::size_t parameter_count = weight_count + OutSize;
   static constexpr std::size_t scratch_size = 0;
+  static constexpr std::size_t flops = 2 * weight_count;  ///< multiply-adds x 2, per forward pass
 
   template <class T>
   using Weights = Eigen::Map<const Eigen::Matrix<T, OutSize, InSize, Eigen::RowMajor>>;

@@ -59,6 +59,8 @@ class LocalMotionNet {
   static constexpr std::size_t trunk_parameters = Trunk::parameter_count;
   static constexpr std::size_t parameter_count = trunk_parameters + Head::parameter_count;
   static constexpr std::size_t patch_values = std::size_t(patch_size) * patch_size;
+  static constexpr std::size_t feature_flops = Trunk::flops;  ///< multiply-adds x 2 of features()
+  static constexpr std::size_t head_flops = Head::flops;      ///< of head() for one motion
 
   using Features = Eigen::Matrix<T, feature_size, 1>;
   using Motion = Eigen::Matrix<T, motion_size, 1>;

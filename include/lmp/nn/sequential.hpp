@@ -59,6 +59,7 @@ class Sequential {
   static constexpr std::size_t parameter_count = parameter_offsets[count];
   static constexpr std::size_t activation_size = activation_offsets[count];
   static constexpr std::size_t scratch_size = scratch_offsets[count];
+  static constexpr std::size_t flops = (Ls::flops + ...);  ///< multiply-adds x 2, per forward pass
 
   /// The activations and scratch of one pass, kept for backward. Allocate once, reuse.
   template <class T>

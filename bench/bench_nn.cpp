@@ -1,0 +1,208 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+
+// Evaluations per second of both local-motion networks, single-threaded: full evaluation at
+// batch 1 and 64, features only, head only (single and batched over 64 motions); GFLOP/s from
+// the layers' counted FLOPs; the machine's FP32 FMA peak from an FMA loop in the same run; and,
+// when LibTorch is found, the same architectures with the same weights in LibTorch.
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include <lmp/nn/architectures.hpp>
+#include <lmp/random.hpp>
+
+#ifdef LMP_BENCH_LIBTORCH
+#include <torch/torch.h>
+#endif
+
+namespace {
+
+template <class Net>
+struct Fixture {
+  Net net;
+  std::vector<std::vector<float>> patches;
+  std::vector<typename Net::Motion> motions;
+  typename Net::Workspace ws;
+
+  Fixture() {
+    lmp::Rng rng(1);
+    for (auto& p : net.parameters()) p = float(lmp::uniform(rng, -0.2, 0.2));
+    for (int k = 0; k < 64; ++k) {
+      patches.emplace_back(Net::patch_values);
+      for (auto& v : patches.back()) v = float(lmp::uniform(rng, 0, 0.3));
+      motions.emplace_back(float(lmp::uniform(rng, -0.5, 0.5)), float(lmp::uniform(rng, -0.5, 0.5)));
+    }
+  }
+};
+
+void rates(benchmark::State& state, double evaluations_per_iteration, double flops_per_evaluation) {
+  const double evaluations = double(state.iterations()) * evaluations_per_iteration;
+  state.counters["evals_per_s"] = benchmark::Counter(evaluations, benchmark::Counter::kIsRate);
+  state.counters["GFLOP_per_s"] =
+      benchmark::Counter(evaluations * flops_per_evaluation * 1e-9, benchmark::Counter::kIsRate);
+}
+
+template <class Net>
+void bench_full(benchmark::State& state) {
+  Fixture<Net> f;
+  const auto batch = std::size_t(state.range(0));
+  for (auto _ : state) {
+    for (std::size_t k = 0; k < batch; ++k) {
+      benchmark::DoNotOptimize(f.net.evaluate(f.patches[k].data(), f.motions[k], f.ws));
+    }
+  }
+  rates(state, double(batch), double(Net::feature_flops + Net::head_flops));
+}
+
+template <class Net>
+void bench_features(benchmark::State& state) {
+  Fixture<Net> f;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f.net.features(f.patches[k++ % 64].data(), f.ws));
+  }
+  rates(state, 1, double(Net::feature_flops));
+}
+
+template <class Net>
+void bench_head(benchmark::State& state) {
+  Fixture<Net> f;
+  const typename Net::Features features = f.net.features(f.patches[0].data(), f.ws);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f.net.head(features, f.motions[k++ % 64]));
+  }
+  rates(state, 1, double(Net::head_flops));
+}
+
+template <class Net>
+void bench_head_batched(benchmark::State& state) {
+  Fixture<Net> f;
+  const typename Net::Features features = f.net.features(f.patches[0].data(), f.ws);
+  std::vector<lmp::nn::Estimate<float>> out(64);
+  for (auto _ : state) {
+    f.net.head(features, f.motions, out);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  rates(state, 64, double(Net::head_flops));
+}
+
+// The FP32 FMA peak of one core: 12 independent chains of vector FMAs, as wide as the
+// compiler's target allows (-march=native).
+void bench_fma_peak(benchmark::State& state) {
+  using V = float __attribute__((vector_size(64)));
+  constexpr int chains = 12;
+  V acc[chains];
+  V a, b;
+  for (int i = 0; i < 16; ++i) a[i] = 0.999f, b[i] = 0.001f;
+  for (int c = 0; c < chains; ++c) acc[c] = a * float(c);
+  constexpr int inner = 1000;
+  for (auto _ : state) {
+    for (int i = 0; i < inner; ++i) {
+      for (int c = 0; c < chains; ++c) acc[c] = acc[c] * a + b;
+    }
+    for (int c = 0; c < chains; ++c) benchmark::DoNotOptimize(acc[c]);
+  }
+  state.counters["GFLOP_per_s"] =
+      benchmark::Counter(double(state.iterations()) * inner * chains * 16 * 2 * 1e-9, benchmark::Counter::kIsRate);
+}
+
+using DiffDrive = lmp::nn::DiffDriveNet<float>;
+using Rover = lmp::nn::RoverNet<float>;
+
+}  // namespace
+
+BENCHMARK(bench_fma_peak);
+BENCHMARK_TEMPLATE(bench_full, DiffDrive)->Arg(1)->Arg(64);
+BENCHMARK_TEMPLATE(bench_full, Rover)->Arg(1)->Arg(64);
+BENCHMARK_TEMPLATE(bench_features, DiffDrive);
+BENCHMARK_TEMPLATE(bench_features, Rover);
+BENCHMARK_TEMPLATE(bench_head, DiffDrive);
+BENCHMARK_TEMPLATE(bench_head, Rover);
+BENCHMARK_TEMPLATE(bench_head_batched, DiffDrive);
+BENCHMARK_TEMPLATE(bench_head_batched, Rover);
+
+#ifdef LMP_BENCH_LIBTORCH
+namespace {
+
+// The same architectures in LibTorch, with lmp's weights copied in by tensor name.
+struct TorchNet : torch::nn::Module {
+  std::vector<torch::nn::Conv2d> convs;
+  torch::nn::Linear fc{nullptr}, fc1{nullptr}, fc2{nullptr}, success{nullptr}, regression{nullptr};
+
+  TorchNet(std::vector<int> filters, int kernel, int flat) {
+    int in = 1;
+    for (std::size_t i = 0; i < filters.size(); ++i) {
+      convs.push_back(register_module("conv" + std::to_string(i + 1),
+                                      torch::nn::Conv2d(torch::nn::Conv2dOptions(in, filters[i], kernel))));
+      in = filters[i];
+    }
+    fc = register_module("fc", torch::nn::Linear(flat, 64));
+    fc1 = register_module("fc1", torch::nn::Linear(66, 64));
+    fc2 = register_module("fc2", torch::nn::Linear(64, 32));
+    success = register_module("success", torch::nn::Linear(32, 2));
+    regression = register_module("regression", torch::nn::Linear(32, 1));
+  }
+
+  std::pair<torch::Tensor, torch::Tensor> forward(torch::Tensor patch, torch::Tensor motion) {
+    torch::Tensor x = patch.unsqueeze(1);
+    for (auto& conv : convs) x = torch::max_pool2d(torch::relu(conv->forward(x)), 2, 2);
+    x = torch::relu(fc->forward(torch::flatten(x, 1)));
+    x = torch::relu(fc1->forward(torch::cat({x, motion}, 1)));
+    x = torch::relu(fc2->forward(x));
+    return {torch::softmax(success->forward(x), 1), regression->forward(x)};
+  }
+
+  template <class Net>
+  void copy_from(const Net& net) {
+    std::vector<std::string> names;
+    const auto specs = Net::tensors_with_names(names);
+    torch::NoGradGuard no_grad;
+    auto params = named_parameters();
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      std::string key = names[i].substr(names[i].find('.') + 1);  // drop "trunk." / "head."
+      std::vector<std::int64_t> shape(specs[i].shape.begin(), specs[i].shape.end());
+      params[key].copy_(torch::from_blob(const_cast<float*>(net.parameters().data() + specs[i].offset), shape).clone());
+    }
+  }
+};
+
+template <class Net>
+void bench_libtorch(benchmark::State& state) {
+  torch::set_num_threads(1);
+  Fixture<Net> f;
+  const bool rover = Net::patch_size == 100;
+  TorchNet torch_net(rover ? std::vector<int>{16, 16, 32, 32} : std::vector<int>{10, 10, 8, 6}, rover ? 3 : 2,
+                     rover ? 512 : 96);
+  torch_net.copy_from(f.net);
+  torch_net.eval();
+  const auto batch = std::int64_t(state.range(0));
+  torch::Tensor patches = torch::empty({batch, Net::patch_size, Net::patch_size});
+  torch::Tensor motions = torch::empty({batch, 2});
+  for (std::int64_t k = 0; k < batch; ++k) {
+    std::copy(f.patches[std::size_t(k)].begin(), f.patches[std::size_t(k)].end(),
+              patches.data_ptr<float>() + k * std::int64_t(Net::patch_values));
+    motions[k][0] = f.motions[std::size_t(k)][0];
+    motions[k][1] = f.motions[std::size_t(k)][1];
+  }
+  // The same answers as lmp's, or the comparison means nothing.
+  {
+    torch::NoGradGuard no_grad;
+    const auto [p, r] = torch_net.forward(patches, motions);
+    const float lmp_p = f.net.evaluate(f.patches[0].data(), f.motions[0], f.ws).success;
+    if (std::abs(p[0][0].item<float>() - lmp_p) > 1e-4f) state.SkipWithError("LibTorch and lmp disagree");
+  }
+  for (auto _ : state) {
+    torch::NoGradGuard no_grad;
+    benchmark::DoNotOptimize(torch_net.forward(patches, motions));
+  }
+  rates(state, double(batch), double(Net::feature_flops + Net::head_flops));
+}
+
+}  // namespace
+
+BENCHMARK_TEMPLATE(bench_libtorch, DiffDrive)->Arg(1)->Arg(64);
+BENCHMARK_TEMPLATE(bench_libtorch, Rover)->Arg(1)->Arg(64);
+#endif
