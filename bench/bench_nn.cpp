@@ -206,3 +206,30 @@ void bench_libtorch(benchmark::State& state) {
 BENCHMARK_TEMPLATE(bench_libtorch, DiffDrive)->Arg(1)->Arg(64);
 BENCHMARK_TEMPLATE(bench_libtorch, Rover)->Arg(1)->Arg(64);
 #endif
+
+namespace {
+
+// One layer's forward pass, to see where a network's time goes.
+template <class L>
+void bench_layer(benchmark::State& state) {
+  lmp::Rng rng(2);
+  std::vector<float> params(L::parameter_count), in(L::In::size), out(L::Out::size), scratch(L::scratch_size);
+  for (auto& v : params) v = float(lmp::uniform(rng, -0.2, 0.2));
+  for (auto& v : in) v = float(lmp::uniform(rng, 0, 1));
+  for (auto _ : state) {
+    L::template forward<float>(params.data(), in.data(), out.data(), scratch.data(), {});
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["GFLOP_per_s"] =
+      benchmark::Counter(double(state.iterations()) * double(L::flops) * 1e-9, benchmark::Counter::kIsRate);
+}
+
+using RoverArch = lmp::nn::RoverNetArch;
+BENCHMARK_TEMPLATE(bench_layer, RoverArch::B1::Conv);
+BENCHMARK_TEMPLATE(bench_layer, RoverArch::B1::Pool);
+BENCHMARK_TEMPLATE(bench_layer, RoverArch::B2::Conv);
+BENCHMARK_TEMPLATE(bench_layer, RoverArch::B3::Conv);
+BENCHMARK_TEMPLATE(bench_layer, RoverArch::B4::Conv);
+
+}  // namespace

@@ -37,7 +37,6 @@ struct Conv2d {
   static constexpr int channel_block = OutChannels % 8 == 0 ? 8 : OutChannels % 6 == 0 ? 6
                                      : OutChannels % 5 == 0 ? 5 : OutChannels % 4 == 0 ? 4
                                      : OutChannels % 2 == 0 ? 2 : 1;
-  static constexpr int pixel_block = 32;
   static constexpr int wide_pixels = out_height * InShape::width;
   static constexpr std::size_t scratch_size = S == 1 ? 0 : std::size_t(patch) * pixels;
   static constexpr std::size_t flops = 2 * weight_count * pixels;  ///< multiply-adds x 2
@@ -53,61 +52,76 @@ struct Conv2d {
   /// The stride-1 forward pass over wide rows.
   template <class T>
   static void direct(const T* params, const T* in, T* out) {
+    for (int o0 = 0; o0 < OutChannels; o0 += channel_block) {
+      int p0 = 0;
+      // Blocks of 32 pixels, then of 8, in registers; the last few pixels one at a time.
+      for (; p0 + 32 <= wide_pixels && p0 + 32 <= safe_end; p0 += 32) direct_block<32>(params, in, out, o0, p0);
+      for (; p0 + 8 <= wide_pixels && p0 + 8 <= safe_end; p0 += 8) direct_block<8>(params, in, out, o0, p0);
+      for (; p0 < wide_pixels; ++p0) direct_pixel(params, in, out, o0, p0);
+    }
+  }
+
+  // A block of wide pixels ending here or before reads nothing past the input's end.
+  static constexpr int safe_end =
+      int(InShape::size) - ((K - 1) * InShape::width + (K - 1) + (in_channels - 1) * InShape::height * InShape::width);
+
+  template <int N, class T>
+  static void direct_block(const T* params, const T* in, T* out, int o0, int p0) {
     constexpr int plane = InShape::height * InShape::width;
     constexpr int W = InShape::width;
-    const T* bias = params + weight_count;
-    // A pixel block may run past the input's end (only through discarded columns, or past the
-    // last block): those blocks take the bounds-checked path.
-    constexpr int safe_end = int(In::size) - ((K - 1) * W + (K - 1) + (in_channels - 1) * plane);
-    for (int o0 = 0; o0 < OutChannels; o0 += channel_block) {
-      for (int p0 = 0; p0 < wide_pixels; p0 += pixel_block) {
-        T acc[channel_block][pixel_block];
-        for (int ob = 0; ob < channel_block; ++ob) {
-          for (int i = 0; i < pixel_block; ++i) acc[ob][i] = bias[o0 + ob];
-        }
-        const int n = std::min(pixel_block, wide_pixels - p0);
-        if (n == pixel_block && p0 + pixel_block <= safe_end) {
-          for (int c = 0; c < in_channels; ++c) {
-            for (int ky = 0; ky < K; ++ky) {
-              for (int kx = 0; kx < K; ++kx) {
-                const T* src = in + c * plane + ky * W + kx + p0;
-                const T* w = params + (std::size_t(o0) * in_channels + std::size_t(c)) * K * K + ky * K + kx;
-                for (int ob = 0; ob < channel_block; ++ob) {
-                  const T wv = w[std::size_t(ob) * in_channels * K * K];
-                  for (int i = 0; i < pixel_block; ++i) acc[ob][i] += wv * src[i];
-                }
-              }
-            }
+    T acc[channel_block][N];
+    for (int ob = 0; ob < channel_block; ++ob) {
+      for (int i = 0; i < N; ++i) acc[ob][i] = params[weight_count + std::size_t(o0 + ob)];
+    }
+    for (int c = 0; c < in_channels; ++c) {
+      for (int ky = 0; ky < K; ++ky) {
+        for (int kx = 0; kx < K; ++kx) {
+          const T* src = in + c * plane + ky * W + kx + p0;
+          const T* w = params + (std::size_t(o0) * in_channels + std::size_t(c)) * K * K + ky * K + kx;
+          for (int ob = 0; ob < channel_block; ++ob) {
+            const T wv = w[std::size_t(ob) * in_channels * K * K];
+            for (int i = 0; i < N; ++i) acc[ob][i] += wv * src[i];
           }
-        } else {
-          for (int i = 0; i < n; ++i) {
-            if ((p0 + i) % W >= out_width) continue;  // a discarded column: its taps leave the row
-            for (int c = 0; c < in_channels; ++c) {
-              for (int ky = 0; ky < K; ++ky) {
-                for (int kx = 0; kx < K; ++kx) {
-                  const T v = in[c * plane + ky * W + kx + p0 + i];
-                  for (int ob = 0; ob < channel_block; ++ob) {
-                    acc[ob][i] += params[((std::size_t(o0 + ob) * in_channels + std::size_t(c)) * K + ky) * K + kx] * v;
-                  }
-                }
-              }
-            }
-          }
-        }
-        // Store the block's pixels that are real outputs, skipping the discarded columns.
-        for (int i = 0; i < n;) {
-          const int y = (p0 + i) / W, x = (p0 + i) % W;
-          const int run = std::min(n - i, W - x);
-          if (x < out_width) {
-            const int keep = std::min(run, out_width - x);
-            for (int ob = 0; ob < channel_block; ++ob) {
-              std::copy(acc[ob] + i, acc[ob] + i + keep,
-                        out + (std::size_t(o0 + ob) * out_height + std::size_t(y)) * out_width + std::size_t(x));
-            }
-          }
-          i += run;
         }
       }
+    }
+    // Store the pixels that are real outputs, skipping the discarded columns.
+    if (const int x = p0 % W; x + N <= out_width) {  // all in one row: whole-vector stores
+      for (int ob = 0; ob < channel_block; ++ob) {
+        T* dst = out + (std::size_t(o0 + ob) * out_height + std::size_t(p0 / W)) * out_width + std::size_t(x);
+        for (int k = 0; k < N; ++k) dst[k] = acc[ob][k];
+      }
+      return;
+    }
+    for (int i = 0; i < N;) {
+      const int y = (p0 + i) / W, x = (p0 + i) % W;
+      const int run = std::min(N - i, W - x);
+      const int keep = std::max(0, std::min(run, out_width - x));
+      for (int ob = 0; ob < channel_block; ++ob) {
+        T* dst = out + (std::size_t(o0 + ob) * out_height + std::size_t(y)) * out_width + std::size_t(x);
+        for (int k = 0; k < keep; ++k) dst[k] = acc[ob][i + k];
+      }
+      i += run;
+    }
+  }
+
+  template <class T>
+  static void direct_pixel(const T* params, const T* in, T* out, int o0, int p) {
+    constexpr int plane = InShape::height * InShape::width;
+    constexpr int W = InShape::width;
+    const int y = p / W, x = p % W;
+    if (x >= out_width) return;  // a discarded column: its taps would leave the row
+    for (int ob = 0; ob < channel_block; ++ob) {
+      const std::size_t o = std::size_t(o0 + ob);
+      T sum = params[weight_count + o];
+      for (int c = 0; c < in_channels; ++c) {
+        for (int ky = 0; ky < K; ++ky) {
+          for (int kx = 0; kx < K; ++kx) {
+            sum += params[((o * in_channels + std::size_t(c)) * K + ky) * K + kx] * in[c * plane + ky * W + kx + p];
+          }
+        }
+      }
+      out[(o * out_height + std::size_t(y)) * out_width + std::size_t(x)] = sum;
     }
   }
 
