@@ -86,7 +86,9 @@ void bench_head_batched(benchmark::State& state) {
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }
-  rates(state, 64, double(Net::head_flops));
+  // The features' share of fc1 is computed once per call, not once per motion.
+  constexpr double shared = 2.0 * Net::feature_size * Net::hidden1;
+  rates(state, 64, double(Net::head_flops) - shared + shared / 64);
 }
 
 // The FP32 FMA peak of one core: 12 independent chains of vector FMAs, as wide as the
