@@ -15,6 +15,7 @@ option(LMP_BUILD_TOOLS      "Build the lmp command line"         ${PROJECT_IS_TO
 option(LMP_INSTALL          "Generate lmp's install rules"       ${PROJECT_IS_TOP_LEVEL})
 option(LMP_ENABLE_ASSERTIONS "Turn on LMP_ASSERT (internal invariants)" OFF)
 option(LMP_WERROR           "Treat warnings in lmp's own targets as errors" OFF)
+option(LMP_FUZZ            "Build the libFuzzer harnesses (clang; see scripts/fuzz)" OFF)
 set(LMP_SANITIZE "" CACHE STRING "Sanitizers for lmp's own targets, e.g. address,undefined")
 
 include(cmake/lmp_dependencies.cmake)

@@ -13,6 +13,8 @@
 #include <lmp/nn/linear.hpp>
 #include <lmp/nn/sequential.hpp>
 
+#include "fixtures/finite_difference.hpp"
+
 namespace nn = lmp::nn;
 
 namespace {
@@ -44,25 +46,13 @@ void check_gradients(std::uint64_t seed, bool training = false) {
   std::vector<double> grad_in(L::In::size), grad_params(L::parameter_count, 0.0);
   L::template backward<double>(params.data(), in.data(), out.data(), r.data(), grad_in.data(), grad_params.data(),
                                scratch.data());
-  const double h = 1e-6;
-  auto numeric = [&](double& x) {
-    const double saved = x;
-    x = saved + h;
-    const double up = loss();
-    x = saved - h;
-    const double down = loss();
-    x = saved;
-    return (up - down) / (2 * h);
-  };
   for (std::size_t k = 0; k < params.size(); ++k) {
     CAPTURE(k);
-    const double expected = numeric(params[k]);
-    CHECK(grad_params[k] == doctest::Approx(expected).epsilon(1e-6).scale(1.0));
+    CHECK(grad_params[k] == doctest::Approx(lmp::test::central_difference(params[k], loss)).epsilon(1e-6).scale(1.0));
   }
   for (std::size_t k = 0; k < in.size(); ++k) {
     CAPTURE(k);
-    const double expected = numeric(in[k]);
-    CHECK(grad_in[k] == doctest::Approx(expected).epsilon(1e-6).scale(1.0));
+    CHECK(grad_in[k] == doctest::Approx(lmp::test::central_difference(in[k], loss)).epsilon(1e-6).scale(1.0));
   }
 }
 
@@ -196,24 +186,12 @@ TEST_CASE("sequential: offsets, forward and backward through a stack") {
   loss();
   std::vector<double> grad_params(Net::parameter_count, 0.0), grad_in(64);
   Net::backward(params.data(), in.data(), ws, r, grad_in.data(), grad_params.data());
-  const double h = 1e-6;
   for (std::size_t k = 0; k < params.size(); ++k) {
-    const double saved = params[k];
-    params[k] = saved + h;
-    const double up = loss();
-    params[k] = saved - h;
-    const double down = loss();
-    params[k] = saved;
     CAPTURE(k);
-    CHECK(grad_params[k] == doctest::Approx((up - down) / (2 * h)).epsilon(1e-6).scale(1.0));
+    CHECK(grad_params[k] == doctest::Approx(lmp::test::central_difference(params[k], loss)).epsilon(1e-6).scale(1.0));
   }
   for (std::size_t k = 0; k < in.size(); ++k) {
-    const double saved = in[k];
-    in[k] = saved + h;
-    const double up = loss();
-    in[k] = saved - h;
-    const double down = loss();
-    in[k] = saved;
-    CHECK(grad_in[k] == doctest::Approx((up - down) / (2 * h)).epsilon(1e-6).scale(1.0));
+    CAPTURE(k);
+    CHECK(grad_in[k] == doctest::Approx(lmp::test::central_difference(in[k], loss)).epsilon(1e-6).scale(1.0));
   }
 }

@@ -10,6 +10,7 @@
 #include <lmp/nn/architectures.hpp>
 #include <lmp/nn/weights.hpp>
 
+#include "fixtures/finite_difference.hpp"
 #include "fixtures/temp_dir.hpp"
 
 namespace nn = lmp::nn;
@@ -118,17 +119,10 @@ TEST_CASE_TEMPLATE("local-motion nets: gradients match central finite difference
     }
     lmp::Rng rng(6);
     for (int k = 0; k < 40; ++k) picks.insert(lmp::uniform_index(rng, Net::parameter_count));
-    const double h = 1e-6;
     for (const std::size_t k : picks) {
       CAPTURE(k);
-      double& p = net.parameters()[k];
-      const double saved = p;
-      p = saved + h;
-      const double up = loss();
-      p = saved - h;
-      const double down = loss();
-      p = saved;
-      CHECK(gradient[k] == doctest::Approx((up - down) / (2 * h)).epsilon(1e-6).scale(1.0));
+      const double numeric = lmp::test::central_difference(net.parameters()[k], loss);
+      CHECK(gradient[k] == doctest::Approx(numeric).epsilon(1e-6).scale(1.0));
     }
   }
 }

@@ -11,6 +11,8 @@
 #include <lmp/nn/architectures.hpp>
 #include <lmp/nn/training.hpp>
 
+#include "fixtures/finite_difference.hpp"
+
 namespace nn = lmp::nn;
 
 namespace {
@@ -99,18 +101,12 @@ TEST_CASE("training loss: its gradient matches central finite differences (doubl
   trainer.loss_and_gradient(task.samples, false);
   const std::vector<double> gradient(trainer.gradient().begin(), trainer.gradient().end());
   lmp::Rng rng(3);
-  const double h = 1e-6;
+  const auto loss = [&] { return trainer.evaluate(task.samples).total(); };
   for (int k = 0; k < 60; ++k) {
     const std::size_t i = lmp::uniform_index(rng, Net::parameter_count);
     CAPTURE(i);
-    double& p = net.parameters()[i];
-    const double saved = p;
-    p = saved + h;
-    const double up = trainer.evaluate(task.samples).total();
-    p = saved - h;
-    const double down = trainer.evaluate(task.samples).total();
-    p = saved;
-    CHECK(gradient[i] == doctest::Approx((up - down) / (2 * h)).epsilon(1e-5).scale(1e-3));
+    const double numeric = lmp::test::central_difference(net.parameters()[i], loss);
+    CHECK(gradient[i] == doctest::Approx(numeric).epsilon(1e-5).scale(1e-3));
   }
 }
 

@@ -12,14 +12,7 @@ namespace lmp::nn {
 
 /// max(x, 0), element-wise.
 template <class S>
-struct Relu {
-  using In = S;
-  using Out = S;
-  static constexpr std::size_t parameter_count = 0;
-  static constexpr std::size_t scratch_size = 0;
-  static constexpr std::size_t flops = 0;
-  static std::vector<TensorSpec> tensors() { return {}; }
-
+struct Relu : ParameterFreeLayer<S, S> {
   template <class T>
   static void forward(const T*, const T* in, T* out, T*, Mode) {
     for (std::size_t i = 0; i < S::size; ++i) out[i] = std::max(in[i], T(0));
@@ -33,14 +26,7 @@ struct Relu {
 
 /// Channel-major flattening, as torch.flatten(x, 1): the values stay where they are.
 template <class S>
-struct Flatten {
-  using In = S;
-  using Out = Shape<int(S::size)>;
-  static constexpr std::size_t parameter_count = 0;
-  static constexpr std::size_t scratch_size = 0;
-  static constexpr std::size_t flops = 0;
-  static std::vector<TensorSpec> tensors() { return {}; }
-
+struct Flatten : ParameterFreeLayer<S, Shape<int(S::size)>> {
   template <class T>
   static void forward(const T*, const T* in, T* out, T*, Mode) {
     std::copy(in, in + S::size, out);
@@ -55,15 +41,9 @@ struct Flatten {
 /// by 1 / (1 - P/100); otherwise the identity. (P is in percent so that it can be a template
 /// argument.) The mask lives in the scratch space between forward and backward.
 template <class S, int P>
-struct Dropout {
+struct Dropout : ParameterFreeLayer<S, S, S::size> {
   static_assert(P >= 0 && P < 100, "nn::Dropout: the drop probability must be in [0, 100) percent");
-  using In = S;
-  using Out = S;
   static constexpr double probability = P / 100.0;
-  static constexpr std::size_t parameter_count = 0;
-  static constexpr std::size_t scratch_size = S::size;
-  static constexpr std::size_t flops = 0;
-  static std::vector<TensorSpec> tensors() { return {}; }
 
   template <class T>
   static void forward(const T*, const T* in, T* out, T* mask, Mode mode) {

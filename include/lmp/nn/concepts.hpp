@@ -41,6 +41,17 @@ struct TensorSpec {
   std::size_t offset;               ///< into the layer's parameters
 };
 
+/// The members of a layer without parameters: it inherits them and defines forward/backward.
+template <class InShape, class OutShape, std::size_t Scratch = 0>
+struct ParameterFreeLayer {
+  using In = InShape;
+  using Out = OutShape;
+  static constexpr std::size_t parameter_count = 0;
+  static constexpr std::size_t scratch_size = Scratch;
+  static constexpr std::size_t flops = 0;
+  static std::vector<TensorSpec> tensors() { return {}; }
+};
+
 /// A layer whose shapes live in its type. Parameters and scratch space are flat arrays owned
 /// by the caller (a network owns one parameter vector for all its layers, which makes Adam,
 /// gradient sums and weight files simple); a layer object holds no state.

@@ -185,19 +185,20 @@ struct Conv2d {
   }
 };
 
+namespace detail {
+template <class In, int K, int S>
+using PooledShape = Shape<In::channels, (In::height - K) / S + 1, (In::width - K) / S + 1>;
+}  // namespace detail
+
 /// Max pooling with a K x K window and stride S, no padding, rounding down (PyTorch's default).
 template <class InShape, int K, int S = K>
-struct MaxPool2d {
+struct MaxPool2d : ParameterFreeLayer<InShape, detail::PooledShape<InShape, K, S>> {
   static_assert(K >= 1 && S >= 1, "nn::MaxPool2d: window and stride must be positive");
   static_assert(InShape::height >= K && InShape::width >= K, "nn::MaxPool2d: the window is larger than the input");
-  static constexpr int out_height = (InShape::height - K) / S + 1;
-  static constexpr int out_width = (InShape::width - K) / S + 1;
   using In = InShape;
-  using Out = Shape<InShape::channels, out_height, out_width>;
-  static constexpr std::size_t parameter_count = 0;
-  static constexpr std::size_t scratch_size = 0;
-  static constexpr std::size_t flops = 0;
-  static std::vector<TensorSpec> tensors() { return {}; }
+  using Out = detail::PooledShape<InShape, K, S>;
+  static constexpr int out_height = Out::height;
+  static constexpr int out_width = Out::width;
 
   template <class T>
   static void forward(const T*, const T* in, T* out, T*, Mode) {

@@ -87,23 +87,14 @@ class LocalMotionNet {
 
   /// The head for one motion.
   Estimate<T> head(const Features& f, const Motion& m) const {
-    const T* p = parameters_.data() + trunk_parameters;
-    const auto w1 = Eigen::Map<const Eigen::Matrix<T, hidden1, feature_size + motion_size, Eigen::RowMajor>>(p);
-    p += Head::template LayerAt<0>::weight_count;
-    Eigen::Matrix<T, hidden1, 1> z1 = Eigen::Map<const Eigen::Matrix<T, hidden1, 1>>(p);
-    p += hidden1;
-    z1.noalias() += w1.template leftCols<feature_size>() * f;
-    z1.noalias() += w1.template rightCols<motion_size>() * m;
-    z1 = z1.cwiseMax(T(0));
-    const auto w2 = Eigen::Map<const Eigen::Matrix<T, hidden2, hidden1, Eigen::RowMajor>>(p);
-    p += std::size_t(hidden2) * hidden1;
-    Eigen::Matrix<T, hidden2, 1> z2 = Eigen::Map<const Eigen::Matrix<T, hidden2, 1>>(p);
-    p += hidden2;
-    z2.noalias() += w2 * z1;
-    z2 = z2.cwiseMax(T(0));
-    const auto w3 = Eigen::Map<const Eigen::Matrix<T, 3, hidden2, Eigen::RowMajor>>(p);
-    Eigen::Matrix<T, 3, 1> out = Eigen::Map<const Eigen::Matrix<T, 3, 1>>(p + 3 * hidden2);
-    out.noalias() += w3 * z2;
+    const HeadWeights h(parameters_.data() + trunk_parameters);
+    Eigen::Matrix<T, hidden1, 1> z1 = h.b1;
+    z1.noalias() += h.w1.template leftCols<feature_size>() * f;
+    z1.noalias() += h.w1.template rightCols<motion_size>() * m;
+    Eigen::Matrix<T, hidden2, 1> z2 = h.b2;
+    z2.noalias() += h.w2 * z1.cwiseMax(T(0));
+    Eigen::Matrix<T, 3, 1> out = h.b3;
+    out.noalias() += h.w3 * z2.cwiseMax(T(0));
     return {softmax2_first(out[0], out[1]), out[2], out[0], out[1]};
   }
 
@@ -111,19 +102,14 @@ class LocalMotionNet {
   /// once, then the motions go through in blocks of `block` as matrix products.
   void head(const Features& f, std::span<const Motion> motions, std::span<Estimate<T>> out) const {
     if (out.size() < motions.size()) throw std::invalid_argument("LocalMotionNet::head: output span too short");
-    const T* p = parameters_.data() + trunk_parameters;
-    const auto w1 = Eigen::Map<const Eigen::Matrix<T, hidden1, feature_size + motion_size, Eigen::RowMajor>>(p);
-    p += Head::template LayerAt<0>::weight_count;
-    Eigen::Matrix<T, hidden1, 1> base = Eigen::Map<const Eigen::Matrix<T, hidden1, 1>>(p);
-    p += hidden1;
-    base.noalias() += w1.template leftCols<feature_size>() * f;
-    const Eigen::Matrix<T, hidden1, motion_size> w1m = w1.template rightCols<motion_size>();
-    const auto w2 = Eigen::Map<const Eigen::Matrix<T, hidden2, hidden1, Eigen::RowMajor>>(p);
-    p += std::size_t(hidden2) * hidden1;
-    const auto b2 = Eigen::Map<const Eigen::Matrix<T, hidden2, 1>>(p);
-    p += hidden2;
-    const auto w3 = Eigen::Map<const Eigen::Matrix<T, 3, hidden2, Eigen::RowMajor>>(p);
-    const auto b3 = Eigen::Map<const Eigen::Matrix<T, 3, 1>>(p + 3 * hidden2);
+    const HeadWeights h(parameters_.data() + trunk_parameters);
+    Eigen::Matrix<T, hidden1, 1> base = h.b1;
+    base.noalias() += h.w1.template leftCols<feature_size>() * f;
+    const Eigen::Matrix<T, hidden1, motion_size> w1m = h.w1.template rightCols<motion_size>();
+    const auto& w2 = h.w2;
+    const auto& b2 = h.b2;
+    const auto& w3 = h.w3;
+    const auto& b3 = h.b3;
 
     Eigen::Matrix<T, motion_size, block> m;
     Eigen::Matrix<T, hidden1, block> z1;
@@ -202,6 +188,25 @@ class LocalMotionNet {
 
  private:
   static constexpr int block = 16;
+
+  /// The head's weights in place: fc1, fc2 and the output layer (rows: 2 logits, regression).
+  struct HeadWeights {
+    template <int R, int C>
+    using Matrix = Eigen::Map<const Eigen::Matrix<T, R, C, Eigen::RowMajor>>;
+    template <int R>
+    using Vector = Eigen::Map<const Eigen::Matrix<T, R, 1>>;
+    static constexpr std::size_t fc1 = std::size_t(hidden1) * (feature_size + motion_size);
+    static constexpr std::size_t fc2 = std::size_t(hidden2) * hidden1;
+    explicit HeadWeights(const T* p)
+        : w1(p), b1(p + fc1), w2(p + fc1 + hidden1), b2(p + fc1 + hidden1 + fc2),
+          w3(p + fc1 + hidden1 + fc2 + hidden2), b3(p + fc1 + hidden1 + fc2 + hidden2 + 3 * hidden2) {}
+    Matrix<hidden1, feature_size + motion_size> w1;
+    Vector<hidden1> b1;
+    Matrix<hidden2, hidden1> w2;
+    Vector<hidden2> b2;
+    Matrix<3, hidden2> w3;
+    Vector<3> b3;
+  };
 
   std::vector<T> parameters_;
 };
