@@ -101,3 +101,17 @@ TEST_CASE("png: files round trip through write_png and read_png") {
   CHECK(lmp::read_png(dir / "a.png").samples == image.samples);
   CHECK_THROWS_WITH_AS(lmp::read_png(dir / "none.png"), doctest::Contains("none.png: cannot open"), lmp::Error);
 }
+
+TEST_CASE("png: chunks are checked before stb sees them") {
+  const std::string ok = lmp::encode_png(gradient(6, 4, 1, 8));
+  std::string bad_crc = ok;
+  bad_crc[bad_crc.size() - 13] ^= 0x01;  // the last byte of the IDAT chunk's CRC
+  CHECK_THROWS_WITH_AS(decode(bad_crc), doctest::Contains("chunk 'IDAT' fails its CRC check"), lmp::Error);
+  std::string no_end = ok.substr(0, ok.size() - 12);  // IEND removed
+  CHECK_THROWS_WITH_AS(decode(no_end), doctest::Contains("truncated before IEND"), lmp::Error);
+  // An empty IDAT chunk is legal (and once made stb pass a null pointer to memcpy).
+  const std::size_t idat = ok.find("IDAT") - 4;
+  const std::string empty_idat = std::string("\0\0\0\0IDAT", 8) + "\x35\xaf\x06\x1e";  // CRC of "IDAT"
+  const std::string with_empty = ok.substr(0, idat) + empty_idat + ok.substr(idat);
+  CHECK(decode(with_empty).samples == gradient(6, 4, 1, 8).samples);
+}

@@ -30,46 +30,6 @@ struct Image {
   std::vector<std::uint16_t> samples;
 };
 
-/// Decodes PNG bytes (any PNG colour type; palettes become RGB, bit depths below 8 become 8).
-/// `name` labels error messages. \throws lmp::Error naming the problem.
-inline Image decode_png(std::span<const std::uint8_t> bytes, const std::string& name) {
-  static constexpr std::uint8_t signature[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (bytes.size() < sizeof signature ||
-      !std::equal(std::begin(signature), std::end(signature), bytes.begin())) {
-    throw Error(name + ": not a PNG file (bad signature)");
-  }
-  if (bytes.size() > static_cast<std::size_t>(INT_MAX)) throw Error(name + ": file too large");
-  const auto length = static_cast<int>(bytes.size());
-  Image image;
-  if (!stbi_info_from_memory(bytes.data(), length, &image.width, &image.height, &image.channels)) {
-    throw Error(name + ": corrupt PNG (" + stbi_failure_reason() + ")");
-  }
-  image.bit_depth = stbi_is_16_bit_from_memory(bytes.data(), length) ? 16 : 8;
-  int w = 0, h = 0, c = 0;
-  const auto count = [&] { return std::size_t(w) * std::size_t(h) * std::size_t(c); };
-  if (image.bit_depth == 16) {
-    std::unique_ptr<stbi_us, void (*)(void*)> data(
-        stbi_load_16_from_memory(bytes.data(), length, &w, &h, &c, 0), stbi_image_free);
-    if (!data) throw Error(name + ": corrupt PNG (" + stbi_failure_reason() + ")");
-    image.samples.assign(data.get(), data.get() + count());
-  } else {
-    std::unique_ptr<stbi_uc, void (*)(void*)> data(
-        stbi_load_from_memory(bytes.data(), length, &w, &h, &c, 0), stbi_image_free);
-    if (!data) throw Error(name + ": corrupt PNG (" + stbi_failure_reason() + ")");
-    image.samples.assign(data.get(), data.get() + count());
-  }
-  if (w != image.width || h != image.height || c != image.channels) {
-    throw Error(name + ": corrupt PNG (header and data disagree)");
-  }
-  return image;
-}
-
-/// Reads and decodes a PNG file; see decode_png.
-inline Image read_png(const std::filesystem::path& path) {
-  const auto bytes = detail::read_file(path);
-  return decode_png(bytes, path.string());
-}
-
 namespace detail {
 
 inline std::uint32_t crc32(std::span<const std::uint8_t> bytes, std::uint32_t crc = 0) {
@@ -86,6 +46,77 @@ inline std::uint32_t crc32(std::span<const std::uint8_t> bytes, std::uint32_t cr
   for (std::uint8_t b : bytes) crc = table[(crc ^ b) & 0xff] ^ (crc >> 8);
   return ~crc;
 }
+
+/// The PNG's bytes after checking every chunk's bounds and CRC (stb checks neither), without
+/// empty IDAT chunks (legal, but they make stb pass a null pointer to memcpy).
+/// \throws lmp::Error naming the first bad chunk.
+inline std::vector<std::uint8_t> checked_png_chunks(std::span<const std::uint8_t> bytes, const std::string& name) {
+  std::vector<std::uint8_t> out(bytes.begin(), bytes.begin() + 8);
+  std::size_t at = 8;
+  while (true) {
+    if (bytes.size() - at < 12) throw Error(name + ": corrupt PNG (truncated before IEND)");
+    const std::uint32_t length = std::uint32_t(bytes[at]) << 24 | std::uint32_t(bytes[at + 1]) << 16 |
+                                 std::uint32_t(bytes[at + 2]) << 8 | std::uint32_t(bytes[at + 3]);
+    const std::string type(reinterpret_cast<const char*>(bytes.data() + at + 4), 4);
+    if (length > bytes.size() - at - 12) throw Error(name + ": corrupt PNG (chunk '" + type + "' runs past the end)");
+    const std::size_t crc_at = at + 8 + length;
+#ifndef LMP_FUZZING  // fuzzers skip the check, so that their mutations reach the decoder
+    const std::uint32_t stored = std::uint32_t(bytes[crc_at]) << 24 | std::uint32_t(bytes[crc_at + 1]) << 16 |
+                                 std::uint32_t(bytes[crc_at + 2]) << 8 | std::uint32_t(bytes[crc_at + 3]);
+    if (crc32(bytes.subspan(at + 4, length + 4)) != stored) {
+      throw Error(name + ": corrupt PNG (chunk '" + type + "' fails its CRC check)");
+    }
+#endif
+    if (!(type == "IDAT" && length == 0)) out.insert(out.end(), bytes.begin() + std::ptrdiff_t(at), bytes.begin() + std::ptrdiff_t(crc_at + 4));
+    at = crc_at + 4;
+    if (type == "IEND") return out;
+  }
+}
+
+}  // namespace detail
+
+/// Decodes PNG bytes (any PNG colour type; palettes become RGB, bit depths below 8 become 8).
+/// `name` labels error messages. \throws lmp::Error naming the problem.
+inline Image decode_png(std::span<const std::uint8_t> bytes, const std::string& name) {
+  static constexpr std::uint8_t signature[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (bytes.size() < sizeof signature ||
+      !std::equal(std::begin(signature), std::end(signature), bytes.begin())) {
+    throw Error(name + ": not a PNG file (bad signature)");
+  }
+  if (bytes.size() > static_cast<std::size_t>(INT_MAX)) throw Error(name + ": file too large");
+  const std::vector<std::uint8_t> checked = detail::checked_png_chunks(bytes, name);
+  const auto length = static_cast<int>(checked.size());
+  Image image;
+  if (!stbi_info_from_memory(checked.data(), length, &image.width, &image.height, &image.channels)) {
+    throw Error(name + ": corrupt PNG (" + stbi_failure_reason() + ")");
+  }
+  image.bit_depth = stbi_is_16_bit_from_memory(checked.data(), length) ? 16 : 8;
+  int w = 0, h = 0, c = 0;
+  const auto count = [&] { return std::size_t(w) * std::size_t(h) * std::size_t(c); };
+  if (image.bit_depth == 16) {
+    std::unique_ptr<stbi_us, void (*)(void*)> data(
+        stbi_load_16_from_memory(checked.data(), length, &w, &h, &c, 0), stbi_image_free);
+    if (!data) throw Error(name + ": corrupt PNG (" + stbi_failure_reason() + ")");
+    image.samples.assign(data.get(), data.get() + count());
+  } else {
+    std::unique_ptr<stbi_uc, void (*)(void*)> data(
+        stbi_load_from_memory(checked.data(), length, &w, &h, &c, 0), stbi_image_free);
+    if (!data) throw Error(name + ": corrupt PNG (" + stbi_failure_reason() + ")");
+    image.samples.assign(data.get(), data.get() + count());
+  }
+  if (w != image.width || h != image.height || c != image.channels) {
+    throw Error(name + ": corrupt PNG (header and data disagree)");
+  }
+  return image;
+}
+
+/// Reads and decodes a PNG file; see decode_png.
+inline Image read_png(const std::filesystem::path& path) {
+  const auto bytes = detail::read_file(path);
+  return decode_png(bytes, path.string());
+}
+
+namespace detail {
 
 inline void append_be32(std::string& out, std::uint32_t v) {
   for (int shift = 24; shift >= 0; shift -= 8) out += static_cast<char>((v >> shift) & 0xff);
