@@ -53,17 +53,26 @@ struct Conv2d {
   template <class T>
   static void direct(const T* params, const T* in, T* out) {
     for (int o0 = 0; o0 < OutChannels; o0 += channel_block) {
+      // Blocks of 32 pixels, then of 16, in registers. The pixels from safe_end on are the last
+      // row's discarded columns, so a last block shifted back to end at safe_end (recomputing a
+      // few pixels) finishes the plane.
       int p0 = 0;
-      // Blocks of 32 pixels, then of 8, in registers; the last few pixels one at a time.
-      for (; p0 + 32 <= wide_pixels && p0 + 32 <= safe_end; p0 += 32) direct_block<32>(params, in, out, o0, p0);
-      for (; p0 + 8 <= wide_pixels && p0 + 8 <= safe_end; p0 += 8) direct_block<8>(params, in, out, o0, p0);
-      for (; p0 < wide_pixels; ++p0) direct_pixel(params, in, out, o0, p0);
+      for (; p0 + 32 <= safe_end; p0 += 32) direct_block<32>(params, in, out, o0, p0);
+      for (; p0 + 16 <= safe_end; p0 += 16) direct_block<16>(params, in, out, o0, p0);
+      if (p0 < safe_end && safe_end >= 16) {
+        direct_block<16>(params, in, out, o0, safe_end - 16);
+      } else {
+        for (; p0 < safe_end; ++p0) direct_pixel(params, in, out, o0, p0);
+      }
     }
   }
 
-  // A block of wide pixels ending here or before reads nothing past the input's end.
+  // A block of wide pixels ending here or before reads nothing past the input's end; this is
+  // wide_pixels - (K - 1), the start of the last row's discarded columns.
   static constexpr int safe_end =
       int(InShape::size) - ((K - 1) * InShape::width + (K - 1) + (in_channels - 1) * InShape::height * InShape::width);
+
+  static_assert(S != 1 || safe_end == wide_pixels - (K - 1), "Conv2d: the wide-row bounds are inconsistent");
 
   template <int N, class T>
   static void direct_block(const T* params, const T* in, T* out, int o0, int p0) {
