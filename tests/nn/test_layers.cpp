@@ -109,6 +109,12 @@ TEST_CASE("conv2d forward equals the direct formula") {
   check_conv_forward<nn::Conv2d<nn::Shape<2, 7, 6>, 3, 3>>(3, 1);
   check_conv_forward<nn::Conv2d<nn::Shape<3, 9, 8>, 2, 2, 2>>(2, 2);
   check_conv_forward<nn::Conv2d<nn::Shape<1, 5, 5>, 4, 1>>(1, 1);
+  // Every path of the direct kernel: 32- and 16-pixel blocks, the shifted last block, and the
+  // pixel-by-pixel path of planes too small for a block; channel blocks of 8, 6, 5 and 1.
+  check_conv_forward<nn::Conv2d<nn::Shape<3, 20, 17>, 16, 3>>(3, 1);
+  check_conv_forward<nn::Conv2d<nn::Shape<2, 12, 9>, 6, 2>>(2, 1);
+  check_conv_forward<nn::Conv2d<nn::Shape<2, 11, 10>, 10, 2>>(2, 1);
+  check_conv_forward<nn::Conv2d<nn::Shape<1, 4, 4>, 2, 3>>(3, 1);
 }
 
 TEST_CASE("max-pool forward equals the direct formula") {
