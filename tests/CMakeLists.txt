@@ -22,6 +22,7 @@ lmp_add_test_folder(terrain)
 lmp_add_test_folder(io "LMP_PYTHON=${LMP_DEBIAN_PYTHON}")
 lmp_add_test_folder(nn)
 lmp_add_test_folder(eval)
+lmp_add_test_folder(nearest)
 add_subdirectory(fuzz)
 
 # A stack of layers whose shapes do not chain must fail to compile, with a readable message.

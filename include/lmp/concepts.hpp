@@ -3,4 +3,6 @@
 #pragma once
 
 // Every contract of lmp in one place.
+#include <lmp/nearest/concepts.hpp>
+#include <lmp/nn/concepts.hpp>
 #include <lmp/space/concepts.hpp>

@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+#pragma once
+
+#include <cstddef>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include <lmp/space/concepts.hpp>
+
+namespace lmp {
+
+/// Brute-force nearest-neighbour index: every query scans every state. The test oracle of the
+/// kd-tree, and fast enough for small trees.
+template <ConfigurationSpace S>
+class LinearIndex {
+ public:
+  using State = typename S::State;
+  using Scalar = typename S::Scalar;
+
+  explicit LinearIndex(S space) : space_(std::move(space)) {}
+
+  std::size_t add(const State& s) {
+    states_.push_back(s);
+    return states_.size() - 1;
+  }
+  [[nodiscard]] std::size_t size() const { return states_.size(); }
+  [[nodiscard]] const State& state(std::size_t i) const { return states_[i]; }
+
+  /// The nearest state's number. \throws std::logic_error on an empty index.
+  [[nodiscard]] std::size_t nearest(const State& q) const {
+    if (states_.empty()) throw std::logic_error("LinearIndex::nearest: the index is empty");
+    std::size_t best = 0;
+    Scalar best_distance = std::numeric_limits<Scalar>::infinity();
+    for (std::size_t i = 0; i < states_.size(); ++i) {
+      const Scalar d = space_.distance(q, states_[i]);
+      if (d < best_distance) best = i, best_distance = d;
+    }
+    return best;
+  }
+
+  /// The numbers of the states at distance <= radius, in increasing order.
+  void within(const State& q, Scalar radius, std::vector<std::size_t>& out) const {
+    out.clear();
+    for (std::size_t i = 0; i < states_.size(); ++i) {
+      if (space_.distance(q, states_[i]) <= radius) out.push_back(i);
+    }
+  }
+
+ private:
+  S space_;
+  std::vector<State> states_;
+};
+
+}  // namespace lmp
