@@ -23,6 +23,7 @@ lmp_add_test_folder(io "LMP_PYTHON=${LMP_DEBIAN_PYTHON}")
 lmp_add_test_folder(nn)
 lmp_add_test_folder(eval)
 lmp_add_test_folder(nearest)
+lmp_add_test_folder(planner)
 add_subdirectory(fuzz)
 
 # A stack of layers whose shapes do not chain must fail to compile, with a readable message.

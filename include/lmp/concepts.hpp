@@ -3,6 +3,8 @@
 #pragma once
 
 // Every contract of lmp in one place.
+#include <lmp/cost/edge_costs.hpp>
+#include <lmp/model/concepts.hpp>
 #include <lmp/nearest/concepts.hpp>
 #include <lmp/nn/concepts.hpp>
 #include <lmp/space/concepts.hpp>

@@ -5,10 +5,12 @@
 // The whole public library, for users and tests (never included from inside lmp).
 #include <lmp/concepts.hpp>
 #include <lmp/config.hpp>
+#include <lmp/cost/edge_costs.hpp>
 #include <lmp/error.hpp>
 #include <lmp/eval/metrics.hpp>
 #include <lmp/io/npy.hpp>
 #include <lmp/io/png.hpp>
+#include <lmp/model/concepts.hpp>
 #include <lmp/nearest/kd_tree.hpp>
 #include <lmp/nearest/linear.hpp>
 #include <lmp/nn/adam.hpp>
@@ -18,6 +20,9 @@
 #include <lmp/nn/safetensors.hpp>
 #include <lmp/nn/training.hpp>
 #include <lmp/nn/weights.hpp>
+#include <lmp/planner/budget.hpp>
+#include <lmp/planner/plan.hpp>
+#include <lmp/planner/rrt.hpp>
 #include <lmp/random.hpp>
 #include <lmp/space/bounds.hpp>
 #include <lmp/space/r2.hpp>

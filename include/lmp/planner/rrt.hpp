@@ -1,0 +1,138 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <lmp/cost/edge_costs.hpp>
+#include <lmp/error.hpp>
+#include <lmp/model/concepts.hpp>
+#include <lmp/nearest/concepts.hpp>
+#include <lmp/nearest/kd_tree.hpp>
+#include <lmp/planner/budget.hpp>
+#include <lmp/planner/plan.hpp>
+#include <lmp/random.hpp>
+#include <lmp/space/concepts.hpp>
+
+namespace lmp {
+
+/// Run-time knobs of Rrt.
+struct RrtParams {
+  double range = 0.45;      ///< delta: the longest motion (metres, or the space's unit)
+  double goal_bias = 0.05;  ///< chance of sampling the goal state
+  double tau = 0.5;         ///< feasibility: an edge needs success probability > tau
+  std::uint64_t seed = 0;   ///< same seed + same inputs => same plan
+  Budget budget{.max_iterations = 100'000, .stop_at_first_solution = true};
+};
+
+namespace detail {
+inline void check_tree_params(double range, double goal_bias, double tau) {
+  if (!std::isfinite(range) || !(range > 0)) throw Error("planner: range must be finite and positive, got " + std::to_string(range));
+  if (!(goal_bias >= 0 && goal_bias <= 1)) throw Error("planner: goal bias must be in [0, 1], got " + std::to_string(goal_bias));
+  if (!(tau >= 0 && tau < 1)) throw Error("planner: tau must be in [0, 1), got " + std::to_string(tau));
+}
+}  // namespace detail
+
+/// RRT over local motions: Algorithm 1 of Guzzi et al. 2020. From the nearest tree node toward
+/// a random sample (the goal with probability goal_bias), a motion of at most `range` is
+/// estimated by the model and added if its success probability exceeds tau, with the edge
+/// cost of its estimate. Node features are computed once, when a node is first expanded.
+/// \note One planner per thread; the model and the space may be shared read-only.
+template <ConfigurationSpace S, LocalMotionModel<S> M, EdgeCost C, class Nearest = KdTreeIndex<S>>
+  requires NearestIndex<Nearest, S>
+class Rrt {
+ public:
+  using State = typename S::State;
+
+  Rrt(S space, M model, C cost, RrtParams params = {})
+      : space_(std::move(space)), model_(std::move(model)), cost_(std::move(cost)), params_(params) {
+    detail::check_tree_params(params.range, params.goal_bias, params.tau);
+  }
+
+  /// Plans from start toward the goal until the goal is reached or the budget ends.
+  /// \throws lmp::Error if the start or the goal lies outside the space.
+  Plan<State> solve(const State& start, const Goal<State>& goal) {
+    if (!space_.contains(start)) throw Error("planner: the start lies outside the space's bounds");
+    if (!space_.contains(goal.state)) throw Error("planner: the goal lies outside the space's bounds");
+    if (!(goal.tolerance >= 0)) throw Error("planner: the goal tolerance must be non-negative");
+    Rng rng(params_.seed);
+    Nearest nearest(space_);
+    std::vector<Node> tree;
+    Plan<State> plan;
+    PlannerStats& stats = plan.stats;
+    const detail::BudgetClock clock(params_.budget);
+    const auto add = [&](const State& q, std::size_t parent, MotionEstimate e, double edge_cost, double cost) {
+      tree.push_back({q, parent, e, edge_cost, cost, std::nullopt});
+      nearest.add(q);
+      return tree.size() - 1;
+    };
+    add(start, 0, {1, 0}, 0, 0);
+    std::optional<std::size_t> reached;
+    if (space_.distance(start, goal.state) <= goal.tolerance) reached = 0;
+    while (!clock.exhausted(stats.iterations, reached.has_value())) {
+      ++stats.iterations;
+      const State sample = uniform01(rng) < params_.goal_bias ? goal.state : space_.sample(rng);
+      const std::size_t from = nearest.nearest(sample);
+      const State to = space_.steer(tree[from].state, sample, params_.range);
+      const double length = space_.distance(tree[from].state, to);
+      if (!(length > 0)) continue;
+      Node& node = tree[from];
+      if (!node.features) {
+        node.features = model_.features(node.state);
+        ++stats.features_calls;
+      }
+      const MotionEstimate e = model_.estimate(*node.features, node.state, to);
+      ++stats.estimate_calls;
+      if (!(e.success > params_.tau)) {
+        ++stats.rejected_infeasible;
+        continue;
+      }
+      const double edge_cost = cost_(e, length);
+      const std::size_t added = add(to, from, e, edge_cost, tree[from].cost + edge_cost);
+      if (!reached && space_.distance(to, goal.state) <= goal.tolerance) {
+        reached = added;
+        stats.first_solution_seconds = clock.wall_seconds();
+      }
+    }
+    stats.tree_size = tree.size();
+    stats.seconds = clock.wall_seconds();
+    if (reached) extract(tree, *reached, plan);
+    return plan;
+  }
+
+ private:
+  struct Node {
+    State state;
+    std::size_t parent;
+    MotionEstimate incoming;  ///< estimate of the edge from the parent
+    double edge_cost;
+    double cost;              ///< from the start
+    std::optional<typename M::Features> features;
+  };
+
+  static void extract(const std::vector<Node>& tree, std::size_t end, Plan<State>& plan) {
+    std::vector<std::size_t> chain;
+    for (std::size_t i = end; i != 0; i = tree[i].parent) chain.push_back(i);
+    plan.states.push_back(tree[0].state);
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+      plan.states.push_back(tree[*it].state);
+      plan.estimates.push_back(tree[*it].incoming);
+      plan.edge_costs.push_back(tree[*it].edge_cost);
+    }
+    plan.cost = tree[end].cost;
+    plan.solved = true;
+  }
+
+  S space_;
+  M model_;
+  C cost_;
+  RrtParams params_;
+};
+
+}  // namespace lmp
