@@ -50,7 +50,7 @@ class Trainer {
   using Sample = TrainingSample<Net>;
 
   Trainer(Net& net, AdamParams adam = {}, int threads = 1, std::uint64_t seed = 0)
-      : net_(net), adam_(Net::parameter_count, adam), threads_(threads), seed_(seed) {
+      : net_(net), adam_(Net::parameter_count, adam), seed_(seed) {
     if (threads < 1) throw std::invalid_argument("Trainer: the thread count must be at least 1");
     workers_.resize(std::size_t(threads));
   }
@@ -140,7 +140,6 @@ class Trainer {
 
   Net& net_;
   Adam adam_;
-  int threads_;
   std::uint64_t seed_;
   long steps_ = 0;
   std::vector<Worker> workers_;
