@@ -146,6 +146,17 @@ TEST_CASE("linear forward equals W x + b") {
   CHECK(out[1] == doctest::Approx(4 - 5 + 12 - 0.5));
 }
 
+TEST_CASE("softmax: sums to one, is stable for huge logits, and matches the two-way formula") {
+  using Sm = nn::Softmax<nn::Shape<3>>;
+  const std::vector<double> in{1000, 999, -1000};
+  std::vector<double> out(3);
+  Sm::forward<double>(nullptr, in.data(), out.data(), nullptr, {});
+  CHECK(out[0] + out[1] + out[2] == doctest::Approx(1.0));
+  CHECK(out[0] == doctest::Approx(1 / (1 + std::exp(-1.0))));
+  CHECK(out[2] == doctest::Approx(0.0));
+  CHECK(nn::softmax2_first(2.0, 0.5) == doctest::Approx(std::exp(2.0) / (std::exp(2.0) + std::exp(0.5))));
+}
+
 TEST_CASE("dropout: identity at inference, masks and rescales in training") {
   using D = nn::Dropout<nn::Shape<10000>, 20>;
   std::vector<double> in(10000, 1.0), out(10000), mask(10000);
@@ -170,6 +181,7 @@ TEST_CASE("every layer's backward pass matches central finite differences") {
   check_gradients<nn::Relu<nn::Shape<3, 4, 5>>>(6);
   check_gradients<nn::Flatten<nn::Shape<3, 4, 5>>>(7);
   check_gradients<nn::Dropout<nn::Shape<40>, 30>>(8, true);
+  check_gradients<nn::Softmax<nn::Shape<7>>>(9);
 }
 
 TEST_CASE("sequential: offsets, forward and backward through a stack") {
