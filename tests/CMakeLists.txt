@@ -25,6 +25,9 @@ lmp_add_test_folder(eval)
 lmp_add_test_folder(nearest)
 lmp_add_test_folder(planner)
 add_subdirectory(fuzz)
+add_executable(lmp_tests_no_allocation nn/no_allocation.cpp)
+target_link_libraries(lmp_tests_no_allocation PRIVATE lmp::lmp lmp_warnings)
+add_test(NAME "nn: evaluations allocate nothing" COMMAND lmp_tests_no_allocation)
 
 # A stack of layers whose shapes do not chain must fail to compile, with a readable message.
 add_test(NAME "nn: mismatched layers do not compile"
