@@ -1,0 +1,218 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include <lmp/cost/edge_costs.hpp>
+#include <lmp/error.hpp>
+#include <lmp/model/concepts.hpp>
+#include <lmp/nearest/concepts.hpp>
+#include <lmp/nearest/kd_tree.hpp>
+#include <lmp/planner/budget.hpp>
+#include <lmp/planner/plan.hpp>
+#include <lmp/planner/rrt.hpp>
+#include <lmp/random.hpp>
+
+namespace lmp {
+
+/// Run-time knobs of RrtStar.
+struct RrtStarParams {
+  double range = 0.45;      ///< the longest motion
+  double goal_bias = 0.05;  ///< chance of sampling the goal state
+  double tau = 0.5;         ///< feasibility: an edge needs success probability > tau
+  double gamma = 10;        ///< rewiring radius r(n) = min(range, gamma (log n / n)^(1/d))
+  std::uint64_t seed = 0;
+  Budget budget{.max_iterations = 10'000};
+};
+
+/// One point of the anytime trace: the best solution's cost after `iteration` iterations.
+struct CostPoint {
+  std::size_t iteration;
+  double seconds;
+  double cost;
+};
+
+/// RRT* over local motions (Karaman & Frazzoli 2011, Alg. 6): each new state takes the parent
+/// that minimises its cost among the neighbours within r(n) = min(range, gamma (log n / n)^(1/d))
+/// (their Thm. 38 asks gamma > (2 (1 + 1/d))^(1/d) (free volume / unit-ball volume)^(1/d)),
+/// then becomes the parent of the neighbours it makes cheaper. Only edges with success > tau
+/// count; since r(n) <= range, every candidate is a motion the model can estimate. Node features
+/// are computed once per node, and the rewiring estimates go through the model's batched path.
+/// Anytime: it keeps the best solution until the budget ends.
+/// \note One planner per thread.
+template <ConfigurationSpace S, LocalMotionModel<S> M, EdgeCost C, class Nearest = KdTreeIndex<S>>
+  requires NearestIndex<Nearest, S>
+class RrtStar {
+ public:
+  using State = typename S::State;
+
+  RrtStar(S space, M model, C cost, RrtStarParams params = {})
+      : space_(std::move(space)), model_(std::move(model)), cost_(std::move(cost)), params_(params) {
+    detail::check_tree_params(params.range, params.goal_bias, params.tau);
+    if (!std::isfinite(params.gamma) || !(params.gamma > 0)) throw Error("planner: gamma must be finite and positive");
+  }
+
+  /// The best solution's cost over the iterations of the last solve().
+  [[nodiscard]] const std::vector<CostPoint>& cost_trace() const { return trace_; }
+
+  Plan<State> solve(const State& start, const Goal<State>& goal) {
+    if (!space_.contains(start)) throw Error("planner: the start lies outside the space's bounds");
+    if (!space_.contains(goal.state)) throw Error("planner: the goal lies outside the space's bounds");
+    if (!(goal.tolerance >= 0)) throw Error("planner: the goal tolerance must be non-negative");
+    Rng rng(params_.seed);
+    Nearest nearest(space_);
+    tree_.clear();
+    trace_.clear();
+    Plan<State> plan;
+    PlannerStats& stats = plan.stats;
+    const detail::BudgetClock clock(params_.budget);
+    add(nearest, start, 0, {1, 0}, 0, 0);
+    std::vector<std::size_t> goal_nodes;
+    if (space_.distance(start, goal.state) <= goal.tolerance) goal_nodes.push_back(0);
+    double best = goal_nodes.empty() ? std::numeric_limits<double>::infinity() : 0.0;
+    std::vector<std::size_t> near;
+    std::vector<State> targets;
+    std::vector<MotionEstimate> estimates;
+    constexpr double d = S::dimension;
+    while (!clock.exhausted(stats.iterations, !goal_nodes.empty())) {
+      ++stats.iterations;
+      const State sample = uniform01(rng) < params_.goal_bias ? goal.state : space_.sample(rng);
+      const std::size_t closest = nearest.nearest(sample);
+      const State q = space_.steer(tree_[closest].state, sample, params_.range);
+      if (!(space_.distance(tree_[closest].state, q) > 0)) continue;
+      const double n = double(tree_.size());
+      const double radius = std::min(params_.range, params_.gamma * std::pow(std::log(n + 1) / (n + 1), 1 / d));
+      nearest.within(q, radius, near);
+      if (std::find(near.begin(), near.end(), closest) == near.end()) near.push_back(closest);
+      // Choose the parent: the cheapest feasible edge into q.
+      std::optional<std::size_t> parent;
+      MotionEstimate parent_estimate;
+      double parent_edge = 0, parent_cost = std::numeric_limits<double>::infinity();
+      for (const std::size_t i : near) {
+        const double length = space_.distance(tree_[i].state, q);
+        if (tree_[i].cost >= parent_cost) continue;  // edge costs are non-negative: no better
+        const MotionEstimate e = model_.estimate(features(i, stats), tree_[i].state, q);
+        ++stats.estimate_calls;
+        if (!(e.success > params_.tau)) {
+          ++stats.rejected_infeasible;
+          continue;
+        }
+        const double c = cost_(e, length);
+        if (tree_[i].cost + c < parent_cost) parent = i, parent_estimate = e, parent_edge = c, parent_cost = tree_[i].cost + c;
+      }
+      if (!parent) continue;
+      const std::size_t added = add(nearest, q, *parent, parent_estimate, parent_edge, parent_cost);
+      // Rewire: q becomes the parent of the neighbours it makes cheaper (one batched estimate).
+      targets.clear();
+      for (const std::size_t i : near) targets.push_back(tree_[i].state);
+      estimates.resize(targets.size());
+      estimate_all<M, S>(model_, features(added, stats), q, targets, estimates);
+      stats.estimate_calls += targets.size();
+      for (std::size_t k = 0; k < near.size(); ++k) {
+        const std::size_t i = near[k];
+        if (i == *parent) continue;
+        if (!(estimates[k].success > params_.tau)) {
+          ++stats.rejected_infeasible;
+          continue;
+        }
+        const double c = cost_(estimates[k], space_.distance(q, tree_[i].state));
+        // Strictly cheaper only: an ancestor of q costs no more than q, so no cycle can form.
+        if (parent_cost + c < tree_[i].cost) reparent(i, added, estimates[k], c);
+      }
+      if (space_.distance(q, goal.state) <= goal.tolerance) {
+        goal_nodes.push_back(added);
+        if (std::isnan(stats.first_solution_seconds)) stats.first_solution_seconds = clock.wall_seconds();
+      }
+      double now_best = best;
+      for (const std::size_t g : goal_nodes) now_best = std::min(now_best, tree_[g].cost);
+      if (now_best < best) {
+        best = now_best;
+        trace_.push_back({stats.iterations, clock.wall_seconds(), best});
+      }
+    }
+    stats.tree_size = tree_.size();
+    stats.seconds = clock.wall_seconds();
+    if (!goal_nodes.empty()) {
+      std::size_t end = goal_nodes.front();
+      for (const std::size_t g : goal_nodes) {
+        if (tree_[g].cost < tree_[end].cost) end = g;
+      }
+      extract(end, plan);
+    }
+    return plan;
+  }
+
+ private:
+  struct Node {
+    State state;
+    std::size_t parent;
+    MotionEstimate incoming;
+    double edge_cost;
+    double cost;
+    std::vector<std::size_t> children;
+    std::optional<typename M::Features> features;
+  };
+
+  std::size_t add(Nearest& nearest, const State& q, std::size_t parent, MotionEstimate e, double edge_cost, double cost) {
+    tree_.push_back({q, parent, e, edge_cost, cost, {}, std::nullopt});
+    nearest.add(q);
+    const std::size_t id = tree_.size() - 1;
+    if (id != 0) tree_[parent].children.push_back(id);
+    return id;
+  }
+
+  const typename M::Features& features(std::size_t i, PlannerStats& stats) {
+    if (!tree_[i].features) {
+      tree_[i].features = model_.features(tree_[i].state);
+      ++stats.features_calls;
+    }
+    return *tree_[i].features;
+  }
+
+  // Moves node i under new_parent and updates the costs of its whole subtree.
+  void reparent(std::size_t i, std::size_t new_parent, const MotionEstimate& e, double edge_cost) {
+    auto& siblings = tree_[tree_[i].parent].children;
+    siblings.erase(std::find(siblings.begin(), siblings.end(), i));
+    tree_[i].parent = new_parent;
+    tree_[i].incoming = e;
+    tree_[i].edge_cost = edge_cost;
+    tree_[new_parent].children.push_back(i);
+    std::vector<std::size_t> stack{i};
+    while (!stack.empty()) {
+      const std::size_t j = stack.back();
+      stack.pop_back();
+      tree_[j].cost = tree_[tree_[j].parent].cost + tree_[j].edge_cost;
+      stack.insert(stack.end(), tree_[j].children.begin(), tree_[j].children.end());
+    }
+  }
+
+  void extract(std::size_t end, Plan<State>& plan) const {
+    std::vector<std::size_t> chain;
+    for (std::size_t i = end; i != 0; i = tree_[i].parent) chain.push_back(i);
+    plan.states.push_back(tree_[0].state);
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+      plan.states.push_back(tree_[*it].state);
+      plan.estimates.push_back(tree_[*it].incoming);
+      plan.edge_costs.push_back(tree_[*it].edge_cost);
+    }
+    plan.cost = tree_[end].cost;
+    plan.solved = true;
+  }
+
+  S space_;
+  M model_;
+  C cost_;
+  RrtStarParams params_;
+  std::vector<Node> tree_;
+  std::vector<CostPoint> trace_;
+};
+
+}  // namespace lmp
