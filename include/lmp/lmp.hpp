@@ -24,6 +24,7 @@
 #include <lmp/planner/plan.hpp>
 #include <lmp/planner/rrt.hpp>
 #include <lmp/planner/rrt_star.hpp>
+#include <lmp/planner/tree.hpp>
 #include <lmp/random.hpp>
 #include <lmp/space/bounds.hpp>
 #include <lmp/space/r2.hpp>

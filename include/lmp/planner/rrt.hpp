@@ -17,6 +17,7 @@
 #include <lmp/nearest/kd_tree.hpp>
 #include <lmp/planner/budget.hpp>
 #include <lmp/planner/plan.hpp>
+#include <lmp/planner/tree.hpp>
 #include <lmp/random.hpp>
 #include <lmp/space/concepts.hpp>
 
@@ -31,13 +32,6 @@ struct RrtParams {
   Budget budget{.max_iterations = 100'000, .stop_at_first_solution = true};
 };
 
-namespace detail {
-inline void check_tree_params(double range, double goal_bias, double tau) {
-  if (!std::isfinite(range) || !(range > 0)) throw Error("planner: range must be finite and positive, got " + std::to_string(range));
-  if (!(goal_bias >= 0 && goal_bias <= 1)) throw Error("planner: goal bias must be in [0, 1], got " + std::to_string(goal_bias));
-  if (!(tau >= 0 && tau < 1)) throw Error("planner: tau must be in [0, 1), got " + std::to_string(tau));
-}
-}  // namespace detail
 
 /// RRT over local motions: Algorithm 1 of Guzzi et al. 2020. From the nearest tree node toward
 /// a random sample (the goal with probability goal_bias), a motion of at most `range` is
@@ -58,9 +52,7 @@ class Rrt {
   /// Plans from start toward the goal until the goal is reached or the budget ends.
   /// \throws lmp::Error if the start or the goal lies outside the space.
   Plan<State> solve(const State& start, const Goal<State>& goal) {
-    if (!space_.contains(start)) throw Error("planner: the start lies outside the space's bounds");
-    if (!space_.contains(goal.state)) throw Error("planner: the goal lies outside the space's bounds");
-    if (!(goal.tolerance >= 0)) throw Error("planner: the goal tolerance must be non-negative");
+    detail::check_query(space_, start, goal);
     Rng rng(params_.seed);
     Nearest nearest(space_);
     std::vector<Node> tree;
@@ -102,7 +94,7 @@ class Rrt {
     }
     stats.tree_size = tree.size();
     stats.seconds = clock.wall_seconds();
-    if (reached) extract(tree, *reached, plan);
+    if (reached) detail::extract_path(tree, *reached, plan);
     return plan;
   }
 
@@ -115,19 +107,6 @@ class Rrt {
     double cost;              ///< from the start
     std::optional<typename M::Features> features;
   };
-
-  static void extract(const std::vector<Node>& tree, std::size_t end, Plan<State>& plan) {
-    std::vector<std::size_t> chain;
-    for (std::size_t i = end; i != 0; i = tree[i].parent) chain.push_back(i);
-    plan.states.push_back(tree[0].state);
-    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
-      plan.states.push_back(tree[*it].state);
-      plan.estimates.push_back(tree[*it].incoming);
-      plan.edge_costs.push_back(tree[*it].edge_cost);
-    }
-    plan.cost = tree[end].cost;
-    plan.solved = true;
-  }
 
   S space_;
   M model_;

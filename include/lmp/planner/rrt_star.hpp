@@ -18,7 +18,7 @@
 #include <lmp/nearest/kd_tree.hpp>
 #include <lmp/planner/budget.hpp>
 #include <lmp/planner/plan.hpp>
-#include <lmp/planner/rrt.hpp>
+#include <lmp/planner/tree.hpp>
 #include <lmp/random.hpp>
 
 namespace lmp {
@@ -64,9 +64,7 @@ class RrtStar {
   [[nodiscard]] const std::vector<CostPoint>& cost_trace() const { return trace_; }
 
   Plan<State> solve(const State& start, const Goal<State>& goal) {
-    if (!space_.contains(start)) throw Error("planner: the start lies outside the space's bounds");
-    if (!space_.contains(goal.state)) throw Error("planner: the goal lies outside the space's bounds");
-    if (!(goal.tolerance >= 0)) throw Error("planner: the goal tolerance must be non-negative");
+    detail::check_query(space_, start, goal);
     Rng rng(params_.seed);
     Nearest nearest(space_);
     tree_.clear();
@@ -145,7 +143,7 @@ class RrtStar {
       for (const std::size_t g : goal_nodes) {
         if (tree_[g].cost < tree_[end].cost) end = g;
       }
-      extract(end, plan);
+      detail::extract_path(tree_, end, plan);
     }
     return plan;
   }
@@ -192,19 +190,6 @@ class RrtStar {
       tree_[j].cost = tree_[tree_[j].parent].cost + tree_[j].edge_cost;
       stack.insert(stack.end(), tree_[j].children.begin(), tree_[j].children.end());
     }
-  }
-
-  void extract(std::size_t end, Plan<State>& plan) const {
-    std::vector<std::size_t> chain;
-    for (std::size_t i = end; i != 0; i = tree_[i].parent) chain.push_back(i);
-    plan.states.push_back(tree_[0].state);
-    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
-      plan.states.push_back(tree_[*it].state);
-      plan.estimates.push_back(tree_[*it].incoming);
-      plan.edge_costs.push_back(tree_[*it].edge_cost);
-    }
-    plan.cost = tree_[end].cost;
-    plan.solved = true;
   }
 
   S space_;

@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <lmp/error.hpp>
+#include <lmp/planner/plan.hpp>
+
+namespace lmp::detail {
+
+/// The checks every tree planner makes on its parameters. \throws lmp::Error naming the knob.
+inline void check_tree_params(double range, double goal_bias, double tau) {
+  if (!std::isfinite(range) || !(range > 0)) throw Error("planner: range must be finite and positive, got " + std::to_string(range));
+  if (!(goal_bias >= 0 && goal_bias <= 1)) throw Error("planner: goal bias must be in [0, 1], got " + std::to_string(goal_bias));
+  if (!(tau >= 0 && tau < 1)) throw Error("planner: tau must be in [0, 1), got " + std::to_string(tau));
+}
+
+/// The checks every planner makes on a query. \throws lmp::Error naming start or goal.
+template <class Space, class State>
+void check_query(const Space& space, const State& start, const Goal<State>& goal) {
+  if (!space.contains(start)) throw Error("planner: the start lies outside the space's bounds");
+  if (!space.contains(goal.state)) throw Error("planner: the goal lies outside the space's bounds");
+  if (!(goal.tolerance >= 0)) throw Error("planner: the goal tolerance must be non-negative");
+}
+
+/// Fills `plan` with the path from the root (node 0) to node `end` of a tree whose nodes hold
+/// state, parent, incoming (estimate), edge_cost and cost.
+template <class Node, class State>
+void extract_path(const std::vector<Node>& tree, std::size_t end, Plan<State>& plan) {
+  std::vector<std::size_t> chain;
+  for (std::size_t i = end; i != 0; i = tree[i].parent) chain.push_back(i);
+  plan.states.push_back(tree[0].state);
+  for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+    plan.states.push_back(tree[*it].state);
+    plan.estimates.push_back(tree[*it].incoming);
+    plan.edge_costs.push_back(tree[*it].edge_cost);
+  }
+  plan.cost = tree[end].cost;
+  plan.solved = true;
+}
+
+}  // namespace lmp::detail
