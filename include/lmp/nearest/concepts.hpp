@@ -22,4 +22,11 @@ concept NearestIndex = ConfigurationSpace<S> &&
       { cn.within(q, r, out) };
     };
 
+/// An index whose states can be taken out again (Sst's active set).
+template <class N, class S>
+concept RemovableNearestIndex = NearestIndex<N, S> && requires(N& n, const N& cn, std::size_t i) {
+  { n.remove(i) };
+  { cn.live() } -> std::same_as<std::size_t>;
+};
+
 }  // namespace lmp

@@ -44,17 +44,29 @@ class KdTreeIndex {
 
   std::size_t add(const State& s) {
     states_.push_back(s);
+    removed_.push_back(false);
     points_.coordinates.push_back(embed(s));
     const auto index = static_cast<std::uint32_t>(states_.size() - 1);
     tree_->addPoints(index, index);
     return states_.size() - 1;
   }
+  /// Takes state i out of all later queries (its number is not reused).
+  void remove(std::size_t i) {
+    if (i < states_.size() && !removed_[i]) {
+      removed_[i] = true;
+      ++removed_count_;
+      tree_->removePoint(i);
+    }
+  }
+  /// How many states were added, removed ones included (the numbers in use).
   [[nodiscard]] std::size_t size() const { return states_.size(); }
+  /// How many states the queries see.
+  [[nodiscard]] std::size_t live() const { return states_.size() - removed_count_; }
   [[nodiscard]] const State& state(std::size_t i) const { return states_[i]; }
 
   /// The nearest state's number (the smallest among equals). \throws std::logic_error if empty.
   [[nodiscard]] std::size_t nearest(const State& q) const {
-    if (states_.empty()) throw std::logic_error("KdTreeIndex::nearest: the index is empty");
+    if (live() == 0) throw std::logic_error("KdTreeIndex::nearest: the index is empty");
     const auto e = embed(q);
     std::uint32_t candidate = 0;
     Scalar squared = 0;
@@ -75,7 +87,7 @@ class KdTreeIndex {
   /// The numbers of the states at distance <= radius, in increasing order.
   void within(const State& q, Scalar radius, std::vector<std::size_t>& out) const {
     out.clear();
-    if (states_.empty() || !(radius >= 0)) return;
+    if (live() == 0 || !(radius >= 0)) return;
     for (const auto& [i, d2] : radius_query(embed(q), radius)) {
       (void)d2;
       if (space_.distance(q, states_[i]) <= radius) out.push_back(i);
@@ -117,6 +129,8 @@ class KdTreeIndex {
 
   S space_;
   std::vector<State> states_;
+  std::vector<bool> removed_;
+  std::size_t removed_count_ = 0;
   Points points_;
   std::unique_ptr<Tree> tree_;
 };

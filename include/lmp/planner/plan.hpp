@@ -2,20 +2,38 @@
 // Copyright (c) 2026 the lmp authors
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include <lmp/model/concepts.hpp>
+#include <lmp/space/se2.hpp>
 
 namespace lmp {
 
-/// A goal region: states within `tolerance` of `state` in the space's metric.
+/// A goal region: states within `tolerance` of `state` in the space's metric; for poses, the
+/// position within `tolerance` metres and, if `heading_tolerance` is finite, the heading within
+/// that many radians (the default ignores the heading).
 template <class State>
 struct Goal {
   State state;
   double tolerance = 0.3;
+  double heading_tolerance = std::numeric_limits<double>::infinity();
 };
+
+/// Whether q lies in the goal region.
+template <class Space, class State>
+bool reaches(const Space& space, const Goal<State>& goal, const State& q) {
+  if constexpr (std::is_same_v<State, Pose2<double>>) {
+    const double dx = q.x - goal.state.x, dy = q.y - goal.state.y;
+    return std::sqrt(dx * dx + dy * dy) <= goal.tolerance &&
+           std::abs(angle_difference(q.theta, goal.state.theta)) <= goal.heading_tolerance;
+  } else {
+    return space.distance(q, goal.state) <= goal.tolerance;
+  }
+}
 
 /// What a planner did, for users and benchmarks.
 struct PlannerStats {
@@ -24,6 +42,8 @@ struct PlannerStats {
   std::size_t features_calls = 0;       ///< model.features(q), once per expanded node
   std::size_t estimate_calls = 0;       ///< model.estimate(...), once per candidate edge
   std::size_t rejected_infeasible = 0;  ///< candidate edges with success <= tau
+  std::size_t rejected_out_of_range = 0;  ///< candidates outside the model's range or the space
+  std::size_t pruned = 0;                 ///< nodes removed again (Sst's dominated leaves)
   double seconds = 0;                   ///< wall time of solve()
   double first_solution_seconds = std::numeric_limits<double>::quiet_NaN();
 };
@@ -50,6 +70,20 @@ struct Plan {
     for (const auto& e : estimates) t += e.duration;
     return t;
   }
+};
+
+/// A plan of a control-based planner: controls[i] drives states[i] to states[i+1].
+template <class State, class Control>
+struct ControlPlan : Plan<State> {
+  std::vector<Control> controls;
+};
+
+/// One edge of a planner's tree, for pictures.
+template <class State>
+struct TreeEdge {
+  State from;
+  State to;
+  double success;
 };
 
 }  // namespace lmp

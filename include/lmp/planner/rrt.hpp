@@ -55,7 +55,8 @@ class Rrt {
     detail::check_query(space_, start, goal);
     Rng rng(params_.seed);
     Nearest nearest(space_);
-    std::vector<Node> tree;
+    std::vector<Node>& tree = tree_;
+    tree.clear();
     Plan<State> plan;
     PlannerStats& stats = plan.stats;
     const detail::BudgetClock clock(params_.budget);
@@ -66,7 +67,7 @@ class Rrt {
     };
     add(start, 0, {1, 0}, 0, 0);
     std::optional<std::size_t> reached;
-    if (space_.distance(start, goal.state) <= goal.tolerance) reached = 0;
+    if (reaches(space_, goal, start)) reached = 0;
     while (!clock.exhausted(stats.iterations, reached.has_value())) {
       ++stats.iterations;
       const State sample = uniform01(rng) < params_.goal_bias ? goal.state : space_.sample(rng);
@@ -75,6 +76,10 @@ class Rrt {
       const double length = space_.distance(tree[from].state, to);
       if (!(length > 0)) continue;
       Node& node = tree[from];
+      if (!in_range(model_, node.state, to)) {
+        ++stats.rejected_out_of_range;
+        continue;
+      }
       if (!node.features) {
         node.features = model_.features(node.state);
         ++stats.features_calls;
@@ -87,7 +92,7 @@ class Rrt {
       }
       const double edge_cost = cost_(e, length);
       const std::size_t added = add(to, from, e, edge_cost, tree[from].cost + edge_cost);
-      if (!reached && space_.distance(to, goal.state) <= goal.tolerance) {
+      if (!reached && reaches(space_, goal, to)) {
         reached = added;
         stats.first_solution_seconds = clock.wall_seconds();
       }
@@ -97,6 +102,9 @@ class Rrt {
     if (reached) detail::extract_path(tree, *reached, plan);
     return plan;
   }
+
+  /// The edges of the last solve()'s tree.
+  [[nodiscard]] std::vector<TreeEdge<State>> tree_edges() const { return detail::tree_edges(tree_); }
 
  private:
   struct Node {
@@ -112,6 +120,7 @@ class Rrt {
   M model_;
   C cost_;
   RrtParams params_;
+  std::vector<Node> tree_;
 };
 
 }  // namespace lmp

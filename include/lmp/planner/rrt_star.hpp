@@ -60,6 +60,9 @@ class RrtStar {
     if (!std::isfinite(params.gamma) || !(params.gamma > 0)) throw Error("planner: gamma must be finite and positive");
   }
 
+  /// The edges of the last solve()'s tree.
+  [[nodiscard]] std::vector<TreeEdge<State>> tree_edges() const { return detail::tree_edges(tree_); }
+
   /// The best solution's cost over the iterations of the last solve().
   [[nodiscard]] const std::vector<CostPoint>& cost_trace() const { return trace_; }
 
@@ -74,9 +77,9 @@ class RrtStar {
     const detail::BudgetClock clock(params_.budget);
     add(nearest, start, 0, {1, 0}, 0, 0);
     std::vector<std::size_t> goal_nodes;
-    if (space_.distance(start, goal.state) <= goal.tolerance) goal_nodes.push_back(0);
+    if (reaches(space_, goal, start)) goal_nodes.push_back(0);
     double best = goal_nodes.empty() ? std::numeric_limits<double>::infinity() : 0.0;
-    std::vector<std::size_t> near;
+    std::vector<std::size_t> near, rewire;
     std::vector<State> targets;
     std::vector<MotionEstimate> estimates;
     constexpr double d = S::dimension;
@@ -97,6 +100,10 @@ class RrtStar {
       for (const std::size_t i : near) {
         const double length = space_.distance(tree_[i].state, q);
         if (tree_[i].cost >= parent_cost) continue;  // edge costs are non-negative: no better
+        if (!in_range(model_, tree_[i].state, q)) {
+          ++stats.rejected_out_of_range;
+          continue;
+        }
         const MotionEstimate e = model_.estimate(features(i, stats), tree_[i].state, q);
         ++stats.estimate_calls;
         if (!(e.success > params_.tau)) {
@@ -109,14 +116,22 @@ class RrtStar {
       if (!parent) continue;
       const std::size_t added = add(nearest, q, *parent, parent_estimate, parent_edge, parent_cost);
       // Rewire: q becomes the parent of the neighbours it makes cheaper (one batched estimate).
+      rewire.clear();
       targets.clear();
-      for (const std::size_t i : near) targets.push_back(tree_[i].state);
+      for (const std::size_t i : near) {
+        if (i == *parent || tree_[i].cost <= parent_cost) continue;  // q cannot make it cheaper
+        if (!in_range(model_, q, tree_[i].state)) {
+          ++stats.rejected_out_of_range;
+          continue;
+        }
+        rewire.push_back(i);
+        targets.push_back(tree_[i].state);
+      }
       estimates.resize(targets.size());
-      estimate_all<M, S>(model_, features(added, stats), q, targets, estimates);
+      if (!targets.empty()) estimate_all<M, State, State>(model_, features(added, stats), q, targets, estimates);
       stats.estimate_calls += targets.size();
-      for (std::size_t k = 0; k < near.size(); ++k) {
-        const std::size_t i = near[k];
-        if (i == *parent) continue;
+      for (std::size_t k = 0; k < rewire.size(); ++k) {
+        const std::size_t i = rewire[k];
         if (!(estimates[k].success > params_.tau)) {
           ++stats.rejected_infeasible;
           continue;
@@ -125,7 +140,7 @@ class RrtStar {
         // Strictly cheaper only: an ancestor of q costs no more than q, so no cycle can form.
         if (parent_cost + c < tree_[i].cost) reparent(i, added, estimates[k], c);
       }
-      if (space_.distance(q, goal.state) <= goal.tolerance) {
+      if (reaches(space_, goal, q)) {
         goal_nodes.push_back(added);
         if (std::isnan(stats.first_solution_seconds)) stats.first_solution_seconds = clock.wall_seconds();
       }

@@ -12,11 +12,16 @@
 
 namespace lmp::detail {
 
-/// The checks every tree planner makes on its parameters. \throws lmp::Error naming the knob.
-inline void check_tree_params(double range, double goal_bias, double tau) {
-  if (!std::isfinite(range) || !(range > 0)) throw Error("planner: range must be finite and positive, got " + std::to_string(range));
+/// The checks every planner makes on its goal bias and tau. \throws lmp::Error naming the knob.
+inline void check_sampling_params(double goal_bias, double tau) {
   if (!(goal_bias >= 0 && goal_bias <= 1)) throw Error("planner: goal bias must be in [0, 1], got " + std::to_string(goal_bias));
   if (!(tau >= 0 && tau < 1)) throw Error("planner: tau must be in [0, 1), got " + std::to_string(tau));
+}
+
+/// The checks of the geometric planners: also the range. \throws lmp::Error naming the knob.
+inline void check_tree_params(double range, double goal_bias, double tau) {
+  if (!std::isfinite(range) || !(range > 0)) throw Error("planner: range must be finite and positive, got " + std::to_string(range));
+  check_sampling_params(goal_bias, tau);
 }
 
 /// The checks every planner makes on a query. \throws lmp::Error naming start or goal.
@@ -25,6 +30,7 @@ void check_query(const Space& space, const State& start, const Goal<State>& goal
   if (!space.contains(start)) throw Error("planner: the start lies outside the space's bounds");
   if (!space.contains(goal.state)) throw Error("planner: the goal lies outside the space's bounds");
   if (!(goal.tolerance >= 0)) throw Error("planner: the goal tolerance must be non-negative");
+  if (!(goal.heading_tolerance >= 0)) throw Error("planner: the goal's heading tolerance must be non-negative");
 }
 
 /// Fills `plan` with the path from the root (node 0) to node `end` of a tree whose nodes hold
@@ -41,6 +47,19 @@ void extract_path(const std::vector<Node>& tree, std::size_t end, Plan<State>& p
   }
   plan.cost = tree[end].cost;
   plan.solved = true;
+}
+
+/// The edges of a tree stored as in extract_path, skipping slots marked dead by `alive(node)`.
+template <class Node>
+auto tree_edges(const std::vector<Node>& tree) {
+  std::vector<TreeEdge<decltype(Node::state)>> edges;
+  for (std::size_t i = 1; i < tree.size(); ++i) {
+    if constexpr (requires { tree[i].alive; }) {
+      if (!tree[i].alive) continue;
+    }
+    edges.push_back({tree[tree[i].parent].state, tree[i].state, tree[i].incoming.success});
+  }
+  return edges;
 }
 
 }  // namespace lmp::detail

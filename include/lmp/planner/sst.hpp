@@ -1,0 +1,251 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <lmp/cost/edge_costs.hpp>
+#include <lmp/error.hpp>
+#include <lmp/model/concepts.hpp>
+#include <lmp/nearest/concepts.hpp>
+#include <lmp/nearest/kd_tree.hpp>
+#include <lmp/planner/budget.hpp>
+#include <lmp/planner/plan.hpp>
+#include <lmp/planner/tree.hpp>
+#include <lmp/random.hpp>
+#include <lmp/space/control.hpp>
+
+namespace lmp {
+
+/// Run-time knobs of Sst.
+struct SstParams {
+  std::size_t controls = 10;      ///< K: controls drawn at the selected node per iteration
+  double selection_radius = 0.2;  ///< best-near selection radius (OMPL's default)
+  /// Witness radius (OMPL's default). Keep it below the length of one motion in the space's
+  /// metric: a node nearer than that to its parent shares the parent's witness and, costing
+  /// more, is always pruned.
+  double pruning_radius = 0.1;
+  double goal_bias = 0.05;        ///< chance of sampling the goal state
+  double tau = 0.98;              ///< feasibility: an edge needs success probability > tau
+  std::uint64_t seed = 0;
+  Budget budget{.max_iterations = 10'000};
+};
+
+/// SST (Li, Littlefield & Bekris 2016) over local motions, in the variant of Guzzi et al. 2020:
+/// each iteration samples a state, selects the cheapest active node within the selection radius
+/// of it (else the nearest active node), draws K controls there, estimates all K motions from
+/// one features() call in one batch, and keeps the feasible motion (success > tau) whose end
+/// state lies nearest the sample. The new node survives only if it is the cheapest node near
+/// its witness (within the pruning radius); the node it beats turns inactive and, once it has
+/// no children, is removed with every inactive ancestor left childless. Anytime: the best
+/// solution is kept until the budget ends.
+/// \note One planner per thread; the model and the system may be shared read-only.
+template <ControlSystem Sys, class M, EdgeCost C, class Nearest = KdTreeIndex<typename Sys::Space>>
+  requires MotionModel<M, typename Sys::State, typename Sys::Control> &&
+           RemovableNearestIndex<Nearest, typename Sys::Space>
+class Sst {
+ public:
+  using Space = typename Sys::Space;
+  using State = typename Sys::State;
+  using Control = typename Sys::Control;
+
+  Sst(Sys system, M model, C cost, SstParams params = {})
+      : system_(std::move(system)), model_(std::move(model)), cost_(std::move(cost)), params_(params) {
+    detail::check_sampling_params(params.goal_bias, params.tau);
+    if (params.controls == 0) throw Error("planner: Sst needs at least one control per iteration");
+    for (const auto& [value, what] : {std::pair{params.selection_radius, "selection radius"},
+                                      std::pair{params.pruning_radius, "pruning radius"}}) {
+      if (!std::isfinite(value) || !(value >= 0)) {
+        throw Error(std::string("planner: the ") + what + " must be finite and non-negative, got " + std::to_string(value));
+      }
+    }
+  }
+
+  ControlPlan<State, Control> solve(const State& start, const Goal<State>& goal) {
+    const Space& space = system_.space();
+    detail::check_query(space, start, goal);
+    Rng rng(params_.seed);
+    tree_.clear();
+    free_.clear();
+    Nearest active(space), witnesses(space);
+    active_node_.clear();
+    witness_rep_.clear();
+    ControlPlan<State, Control> best;
+    PlannerStats stats;
+    const detail::BudgetClock clock(params_.budget);
+
+    add_node(active, {.state = start, .parent = 0});
+    witnesses.add(start);
+    witness_rep_.push_back(0);
+    const auto improve = [&](std::size_t node) {
+      if (!reaches(space, goal, node_at(node).state) || !(node_at(node).cost < best.cost)) return;
+      if (!best.solved) stats.first_solution_seconds = clock.wall_seconds();
+      best.states.clear(), best.estimates.clear(), best.edge_costs.clear(), best.controls.clear();
+      extract(node, best);
+    };
+    improve(0);
+
+    std::vector<std::size_t> near;
+    std::vector<Control> controls(params_.controls);
+    std::vector<State> ends(params_.controls);
+    std::vector<MotionEstimate> estimates(params_.controls);
+    while (!clock.exhausted(stats.iterations, best.solved)) {
+      ++stats.iterations;
+      const State sample = uniform01(rng) < params_.goal_bias ? goal.state : space.sample(rng);
+      const std::size_t from = select(active, sample, near);
+
+      // K controls from the selected node, those that stay in bounds estimated in one batch.
+      controls.clear(), ends.clear();
+      for (std::size_t k = 0; k < params_.controls; ++k) {
+        const Control u = system_.sample_control(rng);
+        const State end = system_.propagate(node_at(from).state, u);
+        if (!space.contains(end) || !in_range(model_, node_at(from).state, u)) {
+          ++stats.rejected_out_of_range;
+          continue;
+        }
+        controls.push_back(u), ends.push_back(end);
+      }
+      if (controls.empty()) continue;
+      estimates.resize(controls.size());
+      estimate_all<M, State, Control>(model_, features(from, stats), node_at(from).state, controls, estimates);
+      stats.estimate_calls += controls.size();
+      std::optional<std::size_t> chosen;
+      double chosen_distance = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < controls.size(); ++k) {
+        if (!(estimates[k].success > params_.tau)) {
+          ++stats.rejected_infeasible;
+          continue;
+        }
+        const double d = space.distance(ends[k], sample);
+        if (d < chosen_distance) chosen = k, chosen_distance = d;
+      }
+      if (!chosen) continue;
+
+      const std::size_t k = *chosen;
+      const double edge_cost = cost_(estimates[k], space.distance(node_at(from).state, ends[k]));
+      const double cost = node_at(from).cost + edge_cost;
+      // Witness test: keep the new node only if it is the cheapest near its witness.
+      std::size_t witness = witnesses.nearest(ends[k]);
+      if (space.distance(ends[k], witnesses.state(witness)) > params_.pruning_radius) {
+        witness = witnesses.add(ends[k]);
+        witness_rep_.push_back(none);
+      }
+      const std::size_t rep = witness_rep_[witness];
+      if (rep != none && !(cost < node_at(rep).cost)) continue;
+      const std::size_t added = add_node(active, {.state = ends[k], .parent = from, .control = controls[k],
+                                                  .incoming = estimates[k], .edge_cost = edge_cost, .cost = cost});
+      witness_rep_[witness] = added;
+      if (rep != none) deactivate(active, rep, stats);
+      improve(added);
+    }
+    stats.tree_size = tree_.size() - free_.size();
+    stats.seconds = clock.wall_seconds();
+    best.stats = stats;
+    return best;
+  }
+
+  /// The edges of the last solve()'s tree (live nodes only).
+  [[nodiscard]] std::vector<TreeEdge<State>> tree_edges() const { return detail::tree_edges(tree_); }
+
+ private:
+  static constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
+
+  struct Node {
+    State state;
+    std::size_t parent = 0;
+    Control control{};
+    MotionEstimate incoming{1, 0};
+    double edge_cost = 0;
+    double cost = 0;
+    std::size_t children = 0;
+    std::size_t active_id = none;  ///< its number in the active index while active
+    bool alive = true;             ///< false once removed; the slot is then reused
+    std::optional<typename M::Features> features{};
+  };
+
+  const Node& node_at(std::size_t i) const { return tree_[i]; }
+
+  std::size_t add_node(Nearest& active, Node node) {
+    std::size_t id;
+    if (free_.empty()) {
+      id = tree_.size();
+      tree_.push_back(std::move(node));
+    } else {
+      id = free_.back();
+      free_.pop_back();
+      tree_[id] = std::move(node);
+    }
+    if (id != 0) ++tree_[tree_[id].parent].children;
+    tree_[id].active_id = active.add(tree_[id].state);
+    active_node_.push_back(id);
+    return id;
+  }
+
+  // The cheapest active node within the selection radius of the sample, else the nearest one.
+  std::size_t select(const Nearest& active, const State& sample, std::vector<std::size_t>& near) const {
+    active.within(sample, params_.selection_radius, near);
+    if (near.empty()) return active_node_[active.nearest(sample)];
+    std::size_t best = active_node_[near.front()];
+    for (const std::size_t a : near) {
+      if (tree_[active_node_[a]].cost < tree_[best].cost) best = active_node_[a];
+    }
+    return best;
+  }
+
+  const typename M::Features& features(std::size_t i, PlannerStats& stats) {
+    if (!tree_[i].features) {
+      tree_[i].features = model_.features(tree_[i].state);
+      ++stats.features_calls;
+    }
+    return *tree_[i].features;
+  }
+
+  // Node i loses its witness: it leaves the active set (and is never selected again), and goes
+  // with its inactive ancestors as long as they have no children left.
+  void deactivate(Nearest& active, std::size_t i, PlannerStats& stats) {
+    active.remove(tree_[i].active_id);
+    tree_[i].active_id = none;
+    tree_[i].features.reset();
+    while (i != 0 && tree_[i].children == 0 && tree_[i].active_id == none) {
+      const std::size_t parent = tree_[i].parent;
+      tree_[i].alive = false;
+      free_.push_back(i);
+      ++stats.pruned;
+      --tree_[parent].children;
+      i = parent;
+    }
+  }
+
+  void extract(std::size_t end, ControlPlan<State, Control>& plan) const {
+    std::vector<std::size_t> chain;
+    for (std::size_t i = end; i != 0; i = tree_[i].parent) chain.push_back(i);
+    plan.states.push_back(tree_[0].state);
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+      plan.states.push_back(tree_[*it].state);
+      plan.controls.push_back(tree_[*it].control);
+      plan.estimates.push_back(tree_[*it].incoming);
+      plan.edge_costs.push_back(tree_[*it].edge_cost);
+    }
+    plan.cost = tree_[end].cost;
+    plan.solved = true;
+  }
+
+  Sys system_;
+  M model_;
+  C cost_;
+  SstParams params_;
+  std::vector<Node> tree_;
+  std::vector<std::size_t> free_;         ///< slots of removed nodes
+  std::vector<std::size_t> active_node_;  ///< active-index number -> node
+  std::vector<std::size_t> witness_rep_;  ///< witness -> its representative node, or none
+};
+
+}  // namespace lmp
