@@ -9,6 +9,7 @@
 #include <lmp/eval/metrics.hpp>
 #include <lmp/nn/adam.hpp>
 #include <lmp/nn/architectures.hpp>
+#include <lmp/nn/initialise.hpp>
 #include <lmp/nn/training.hpp>
 
 #include "fixtures/finite_difference.hpp"
@@ -58,24 +59,6 @@ double auc(const Net& net, const std::vector<nn::TrainingSample<Net>>& samples) 
   return lmp::roc_auc(scores, labels);
 }
 
-template <class Net>
-void initialise(Net& net, std::uint64_t seed) {
-  // He-style uniform initialisation per tensor: bound sqrt(6 / fan_in) for weights, 0 for biases.
-  lmp::Rng rng(seed);
-  std::vector<std::string> names;
-  for (const auto& spec : Net::tensors_with_names(names)) {
-    std::size_t count = 1, fan_in = 1;
-    for (std::size_t d = 0; d < spec.shape.size(); ++d) {
-      count *= spec.shape[d];
-      if (d > 0) fan_in *= spec.shape[d];
-    }
-    const double bound = spec.suffix == "weight" ? std::sqrt(6.0 / double(fan_in)) : 0.0;
-    for (std::size_t k = 0; k < count; ++k) {
-      net.parameters()[spec.offset + k] = typename Net::Scalar(lmp::uniform(rng, -bound, bound));
-    }
-  }
-}
-
 }  // namespace
 
 TEST_CASE("adam: the first step moves every parameter by the learning rate against its gradient") {
@@ -96,7 +79,7 @@ TEST_CASE("training loss: its gradient matches central finite differences (doubl
   SyntheticTask<double> task(6, 1);
   task.samples[2].has_regression = false;  // a failed motion without a label
   Net net;
-  initialise(net, 2);
+  lmp::nn::initialise(net, 2);
   nn::Trainer<Net> trainer(net, {}, 2);
   trainer.loss_and_gradient(task.samples, false);
   const std::vector<double> gradient(trainer.gradient().begin(), trainer.gradient().end());
@@ -115,7 +98,7 @@ TEST_CASE("training: the Thymio network learns a synthetic task to AUC >= 0.95, 
   SyntheticTask<float> train(2000, 4), test(500, 5);
   auto run = [&](int threads) {
     auto net = std::make_unique<Net>();
-    initialise(*net, 6);
+    lmp::nn::initialise(*net, 6);
     nn::Trainer<Net> trainer(*net, {}, threads, 7);
     const double before = trainer.evaluate(test.samples).total();
     for (int epoch = 0; epoch < 8; ++epoch) {
