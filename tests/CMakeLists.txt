@@ -39,7 +39,7 @@ set_tests_properties("nn: mismatched layers do not compile" PROPERTIES
 
 if(TARGET lmp_cli)
   add_test(NAME "tools: lmp command line" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_cli.sh
-                                                  $<TARGET_FILE:lmp_cli>)
+                                                  $<TARGET_FILE:lmp_cli> ${LMP_DEBIAN_PYTHON})
   # lmp predict against PyTorch (Debian python3-torch, installed by scripts/setup).
   add_test(NAME "nn: agreement with PyTorch"
            COMMAND ${LMP_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/nn/torch_agreement.py $<TARGET_FILE:lmp_cli>)

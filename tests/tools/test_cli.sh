@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The lmp command line: the jobs work, and every bad input gets a one-line message naming the
 # problem, a non-zero exit, and leaves existing outputs untouched.
-# usage: test_cli.sh path/to/lmp
+# usage: test_cli.sh path/to/lmp [python3]
 set -u
 lmp=$1
+lmp_python=${2:-python3}
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 passed=0
@@ -99,6 +100,63 @@ expect_error "NaN height" "row 0, column 1" picture_of "$dir/nan.npy"
 expect_error "int32 dtype" "unsupported dtype '<i4'" picture_of "$dir/int.npy"
 { npy_header "{'descr': '<f4', 'fortran_order': False, 'shape': (0, 2), }"; } >"$dir/zero.npy"
 expect_error "zero-sized map" "zero-sized" picture_of "$dir/zero.npy"
+# --- lmp plan ------------------------------------------------------------------------------
+expect_success "weights rover" "$lmp" weights --setup rover --seed 1 --out "$dir/rover.safetensors"
+expect_success "weights diffdrive" "$lmp" weights --setup diffdrive --seed 1 --out "$dir/dd.safetensors"
+"$lmp" terrain --family steps --seed 2 --size 4 --cells 200 --max-height 0.3 --out "$dir/map.png" >/dev/null
+plan_rover() {  # extra options override nothing: bad ones come last and win
+  "$lmp" plan --setup rover --map "$dir/map.png" --resolution 0.02 --z-scale 0.3 --weights "$dir/rover.safetensors" \
+    --start 0.5,0.5,0 --goal 3,3 --time 0.3 --out "$dir/plan.json" "$@"
+}
+plan_rover --picture "$dir/plan.png" >"$dir/out" 2>"$dir/err"
+code=$?
+[[ $code -eq 0 || $code -eq 3 ]] && ok || bad "plan rover: exit $code ($(cat "$dir/err"))"
+[[ -s "$dir/plan.png" ]] && ok || bad "plan rover wrote its picture"
+"$lmp_python" - "$dir/plan.json" <<'PY' && ok || bad "plan.json holds the documented fields"
+import json, math, sys
+plan = json.load(open(sys.argv[1]))
+for key in ("solved", "states", "edges", "success_probability", "cost", "stats", "start", "goal", "tau"):
+    assert key in plan, key
+assert plan["setup"] == "rover" and plan["planner"] == "rrtstar"
+assert plan["stats"]["iterations"] > 0
+if plan["solved"]:
+    p = math.prod(e["p_success"] for e in plan["edges"])
+    assert abs(p - plan["success_probability"]) < 1e-9 * max(p, 1e-300)
+    assert len(plan["states"]) == len(plan["edges"]) + 1 and all(len(s) == 3 for s in plan["states"])
+PY
+plan_rover --seed 5 --iterations 300 >/dev/null 2>&1; cp "$dir/plan.json" "$dir/first.json"
+plan_rover --seed 5 --iterations 300 >/dev/null 2>&1
+"$lmp_python" -c 'import json,sys; a,b=(json.load(open(f)) for f in sys.argv[1:]); [d["stats"].pop(k) for d in (a,b) for k in ("seconds","first_solution_seconds")]; sys.exit(a!=b)' \
+  "$dir/first.json" "$dir/plan.json" && ok || bad "the same seed and iteration budget give the same plan"
+"$lmp" terrain --family bumps --size 1 --cells 160 --max-height 0.02 --out "$dir/flat.npy" >/dev/null
+"$lmp" plan --setup diffdrive --map "$dir/flat.npy" --resolution 0.00625 --weights "$dir/dd.safetensors" \
+  --start 0.3,0.3,0 --goal 0.6,0.4 --tau 0.01 --iterations 3000 --out "$dir/dd.json" >"$dir/out" 2>"$dir/err"
+code=$?
+[[ $code -eq 0 || $code -eq 3 ]] && ok || bad "plan diffdrive: exit $code ($(cat "$dir/err"))"
+grep -q '"omega"' "$dir/dd.json" && ok || bad "a diffdrive plan records its controls"
+cp "$dir/plan.json" "$dir/keep.json"
+expect_error "plan: unknown setup" "--setup must be rover or diffdrive" plan_rover --setup tank
+expect_error "plan: tau 0" "--tau must lie in (0, 1)" plan_rover --tau 0
+expect_error "plan: tau 1" "--tau must lie in (0, 1)" plan_rover --tau 1
+expect_error "plan: tau NaN" "needs a finite number" plan_rover --tau nan
+expect_error "plan: zero time" "--time' must be positive" plan_rover --time 0
+expect_error "plan: negative time" "--time' must be positive" plan_rover --time -1
+expect_error "plan: zero iterations" "--iterations must be positive" plan_rover --iterations 0
+expect_error "plan: zero resolution" "--resolution' must be positive" plan_rover --resolution 0
+expect_error "plan: start outside" "the start (9.000000, 0.500000) lies outside the map" plan_rover --start 9,0.5,0
+expect_error "plan: goal outside" "the goal" plan_rover --goal -1,2
+expect_error "plan: goal with a heading" "--goal takes x,y for the rover" plan_rover --goal 2,2,1
+expect_error "plan: malformed start" "--start needs finite numbers" plan_rover --start 1,a,0
+expect_error "plan: short start" "--start needs 3 comma-separated numbers" plan_rover --start 1,1
+expect_error "plan: infinite goal" "--goal needs finite numbers" plan_rover --goal inf,1
+expect_error "plan: sst for the rover" "use rrt or rrtstar" plan_rover --planner sst
+expect_error "plan: wrong network" "DiffDriveNet" plan_rover --weights "$dir/dd.safetensors"
+expect_error "plan: missing weights" "nowhere.safetensors: cannot open" plan_rover --weights "$dir/nowhere.safetensors"
+head -c 200 "$dir/rover.safetensors" >"$dir/truncated.safetensors"
+expect_error "plan: truncated weights" "truncated.safetensors" plan_rover --weights "$dir/truncated.safetensors"
+expect_error "plan: truncated map" "truncated.png: corrupt PNG" plan_rover --map "$dir/truncated.png"
+expect_error "weights: unknown setup" "--setup must be rover or diffdrive" "$lmp" weights --setup tank --out "$dir/w.safetensors"
+cmp -s "$dir/plan.json" "$dir/keep.json" && ok || bad "a failed plan left the existing plan untouched"
 cmp -s "$dir/p2.png" "$dir/keep.png" && ok || bad "a failed command left the existing output untouched"
 ls "$dir" | grep -q '\.tmp-' && bad "a temporary file was left behind" || ok
 

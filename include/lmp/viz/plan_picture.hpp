@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <span>
+
+#include <lmp/io/png.hpp>
+#include <lmp/planner/plan.hpp>
+#include <lmp/terrain/heightmap.hpp>
+#include <lmp/viz/hillshade.hpp>
+
+namespace lmp {
+
+/// A colour for a success probability: red at 0, yellow at 0.5, green at 1.
+inline std::array<double, 3> probability_colour(double p) {
+  p = std::clamp(p, 0.0, 1.0);
+  return p < 0.5 ? std::array{0.85, 1.7 * p, 0.1} : std::array{0.85 * (2 - 2 * p), 0.85, 0.1};
+}
+
+/// Draws on a picture of a heightmap (one pixel per cell, top row = largest y) in world
+/// coordinates: lines and discs with a width in pixels.
+class MapCanvas {
+ public:
+  MapCanvas(const Heightmap& map, Image image) : map_(map), image_(std::move(image)) {}
+
+  [[nodiscard]] const Image& image() const { return image_; }
+
+  void line(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const std::array<double, 3>& rgb, double width,
+            double opacity = 1) {
+    const Eigen::Vector2d pa = pixel(a), pb = pixel(b);
+    const int steps = std::max(1, int(std::ceil(2 * (pb - pa).norm())));
+    for (int k = 0; k <= steps; ++k) disc(pa + (pb - pa) * (double(k) / steps), width / 2, rgb, opacity);
+  }
+  void dot(const Eigen::Vector2d& centre, double radius_pixels, const std::array<double, 3>& rgb) {
+    disc(pixel(centre), radius_pixels, rgb, 1);
+  }
+  void circle(const Eigen::Vector2d& centre, double radius_metres, const std::array<double, 3>& rgb, double width) {
+    const int steps = std::max(16, int(radius_metres / map_.resolution() * 8));
+    for (int k = 0; k < steps; ++k) {
+      const double a0 = 2 * M_PI * k / steps, a1 = 2 * M_PI * (k + 1) / steps;
+      line(centre + radius_metres * Eigen::Vector2d(std::cos(a0), std::sin(a0)),
+           centre + radius_metres * Eigen::Vector2d(std::cos(a1), std::sin(a1)), rgb, width);
+    }
+  }
+
+ private:
+  // Continuous pixel coordinates (column, row from the top) of a world point.
+  [[nodiscard]] Eigen::Vector2d pixel(const Eigen::Vector2d& p) const {
+    const Eigen::Vector2d cell = (p - map_.origin()) / map_.resolution();
+    return {cell.x(), double(image_.height) - cell.y()};
+  }
+  void disc(const Eigen::Vector2d& c, double radius, const std::array<double, 3>& rgb, double opacity) {
+    const double r = std::max(radius, 0.5);
+    for (int y = int(std::floor(c.y() - r)); y <= int(std::ceil(c.y() + r)); ++y) {
+      for (int x = int(std::floor(c.x() - r)); x <= int(std::ceil(c.x() + r)); ++x) {
+        if (x < 0 || y < 0 || x >= image_.width || y >= image_.height) continue;
+        if ((Eigen::Vector2d(x + 0.5, y + 0.5) - c).norm() > r) continue;
+        const std::size_t i = (std::size_t(y) * std::size_t(image_.width) + std::size_t(x)) * 3;
+        for (int k = 0; k < 3; ++k) {
+          auto& s = image_.samples[i + std::size_t(k)];
+          s = std::uint16_t(std::clamp((1 - opacity) * s + opacity * 255 * rgb[std::size_t(k)], 0.0, 255.0));
+        }
+      }
+    }
+  }
+
+  const Heightmap& map_;
+  Image image_;
+};
+
+/// The picture of a plan: the hill-shaded terrain, the planner's tree (thin, coloured by each
+/// edge's success probability), the path (thick, coloured likewise), the start (blue) and the
+/// goal region (magenta). Positions only, in world (x, y).
+inline Image plan_picture(const Heightmap& map, std::span<const TreeEdge<Eigen::Vector2d>> tree,
+                          std::span<const Eigen::Vector2d> path,
+                   std::span<const double> path_success, const Eigen::Vector2d& goal, double goal_tolerance) {
+  MapCanvas canvas(map, hillshade(map));
+  const double scale = std::max(1.0, double(std::max(map.rows(), map.cols())) / 500);  // line widths for big maps
+  for (const auto& [from, to, p] : tree) canvas.line(from, to, probability_colour(p), scale, 0.45);
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    canvas.line(path[i], path[i + 1], {0, 0, 0}, 4 * scale);
+    canvas.line(path[i], path[i + 1], probability_colour(path_success[i]), 2.5 * scale);
+  }
+  canvas.circle(goal, goal_tolerance, {0.8, 0.1, 0.8}, 1.5 * scale);
+  if (!path.empty()) canvas.dot(path.front(), 4 * scale, {0.1, 0.3, 0.9});
+  return canvas.image();
+}
+
+}  // namespace lmp

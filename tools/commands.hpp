@@ -1,0 +1,17 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+#pragma once
+
+// The sub-commands that live in their own files: a make function for the options and help,
+// a run function that returns the exit status.
+#include "cli.hpp"
+
+namespace lmp::cli {
+
+Command plan_command();
+int run_plan(const Command& c);
+
+Command weights_command();
+int run_weights(const Command& c);
+
+}  // namespace lmp::cli

@@ -1,0 +1,234 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+
+// lmp plan: a path over a heightmap with a learned local-motion model; lmp weights: a freshly
+// initialised network.
+
+#include <charconv>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <lmp/cost/edge_costs.hpp>
+#include <lmp/io/plan_json.hpp>
+#include <lmp/model/setups.hpp>
+#include <lmp/nn/initialise.hpp>
+#include <lmp/nn/weights.hpp>
+#include <lmp/planner/rrt.hpp>
+#include <lmp/planner/rrt_star.hpp>
+#include <lmp/planner/sst.hpp>
+#include <lmp/terrain/heightmap_io.hpp>
+#include <lmp/viz/plan_picture.hpp>
+
+#include "commands.hpp"
+
+namespace lmp::cli {
+namespace {
+
+// "x,y" or "x,y,theta" as numbers; `what` names the option in errors.
+std::vector<double> numbers(const Command& c, const std::string& option, std::size_t min_count, std::size_t max_count) {
+  const std::string text = c.text(option);
+  std::vector<double> values;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t end = std::min(text.find(',', begin), text.size());
+    double v = 0;
+    const auto [ptr, ec] = std::from_chars(text.data() + begin, text.data() + end, v);
+    if (ec != std::errc() || ptr != text.data() + end || !std::isfinite(v)) {
+      c.fail("--" + option + " needs finite numbers separated by commas, got '" + text + "'");
+    }
+    values.push_back(v);
+    begin = end + 1;
+  }
+  if (values.size() < min_count || values.size() > max_count) {
+    c.fail("--" + option + " needs " + (min_count == max_count ? std::to_string(min_count)
+                                                              : std::to_string(min_count) + " or " + std::to_string(max_count)) +
+           " comma-separated numbers, got '" + text + "'");
+  }
+  return values;
+}
+
+struct Query {
+  Pose2<double> start;
+  Pose2<double> goal;
+  bool goal_heading = false;
+  double tolerance;
+  double tau;
+  Budget budget;
+  std::uint64_t seed;
+};
+
+// Everything a plan file and its picture hold, whatever the setup.
+template <class PlanT, class Planner, class PoseOf>
+int finish(const Command& c, const Heightmap& map, const Query& q, const PlanT& plan, const Planner& planner,
+           PoseOf pose) {
+  nlohmann::json j = plan_json(plan, pose);
+  j["setup"] = c.text("setup");
+  j["planner"] = c.is_set("planner") ? c.text("planner") : (c.text("setup") == "rover" ? "rrtstar" : "sst");
+  j["map"] = c.text("map");
+  j["tau"] = q.tau;
+  j["seed"] = q.seed;
+  j["start"] = {q.start.x, q.start.y, q.start.theta};
+  j["goal"] = {{"position", {q.goal.x, q.goal.y}}, {"tolerance", q.tolerance}};
+  if (q.goal_heading) j["goal"]["heading"] = q.goal.theta;
+  write_json(c.text("out"), j);
+  const auto& s = plan.stats;
+  std::cout << s.iterations << " iterations in " << s.seconds << " s: " << s.tree_size << " nodes, " << s.features_calls
+            << " features and " << s.estimate_calls << " head calls, " << s.rejected_infeasible << " infeasible and "
+            << s.rejected_out_of_range << " out-of-range motions\n";
+  if (plan.solved) {
+    std::cout << "path of " << plan.estimates.size() << " motions: success probability " << plan.success_probability()
+              << ", expected duration " << plan.expected_duration() << ", cost " << plan.cost << "\n";
+  } else {
+    std::cout << "no path found within the budget\n";
+  }
+  std::cout << "wrote " << c.text("out") << "\n";
+  if (c.is_set("picture")) {
+    std::vector<TreeEdge<Eigen::Vector2d>> edges;
+    for (const auto& e : planner.tree_edges()) edges.push_back({pose(e.from).position(), pose(e.to).position(), e.success});
+    std::vector<Eigen::Vector2d> path;
+    std::vector<double> success;
+    for (const auto& s2 : plan.states) path.push_back(pose(s2).position());
+    for (const auto& e : plan.estimates) success.push_back(e.success);
+    if (path.empty()) path.push_back(q.start.position());
+    write_png(c.text("picture"), plan_picture(map, edges, path, success, q.goal.position(), q.tolerance));
+    std::cout << "wrote " << c.text("picture") << "\n";
+  }
+  return plan.solved ? 0 : 3;
+}
+
+template <class Net>
+std::shared_ptr<const Net> load_network(const Command& c) {
+  auto net = std::make_shared<Net>();
+  nn::load_weights(*net, c.text("weights"));
+  return net;
+}
+
+int plan_rover(const Command& c, std::shared_ptr<const Heightmap> map, const Query& q) {
+  using Setup = RoverSetup;
+  const double range = c.positive("range");
+  const Setup::Model model(load_network<Setup::Net>(c), map, Setup::geometry, {.heading = q.start.theta});
+  const Setup::Space space(Box<double, 2>(map->origin(), map->origin() + map->extent()));
+  const Goal<Eigen::Vector2d> goal{q.goal.position(), q.tolerance};
+  const auto pose = [&](const Eigen::Vector2d& p) { return Pose2<double>{p.x(), p.y(), q.start.theta}; };
+  const std::string planner = c.is_set("planner") ? c.text("planner") : "rrtstar";
+  if (planner == "rrt") {
+    Rrt<Setup::Space, Setup::Model, SurvivalRisk> rrt(
+        space, model, {}, {.range = range, .tau = q.tau, .seed = q.seed, .budget = q.budget});
+    return finish(c, *map, q, rrt.solve(q.start.position(), goal), rrt, pose);
+  }
+  if (planner == "rrtstar") {
+    RrtStar<Setup::Space, Setup::Model, SurvivalRisk> rrt_star(
+        space, model, {}, {.range = range, .tau = q.tau, .seed = q.seed, .budget = q.budget});
+    return finish(c, *map, q, rrt_star.solve(q.start.position(), goal), rrt_star, pose);
+  }
+  c.fail("--planner " + planner + " does not plan for the rover: use rrt or rrtstar (sst needs --setup diffdrive)");
+}
+
+int plan_diffdrive(const Command& c, std::shared_ptr<const Heightmap> map, const Query& q) {
+  using Setup = DiffDriveSetup;
+  if (c.is_set("planner") && c.text("planner") != "sst") {
+    c.fail("--planner " + c.text("planner") + " does not plan for the differential drive: use sst");
+  }
+  const Setup::Model model(load_network<Setup::Net>(c), map, Setup::geometry);
+  const Setup::System system(Setup::Space(Box<double, 2>(map->origin(), map->origin() + map->extent()), Setup::heading_weight));
+  Goal<Pose2<double>> goal{q.goal, q.tolerance};
+  if (q.goal_heading) goal.heading_tolerance = c.positive("heading-tolerance");
+  Sst<Setup::System, Setup::Model, EdgeCount> sst(system, model, {}, {.tau = q.tau, .seed = q.seed, .budget = q.budget});
+  return finish(c, *map, q, sst.solve(q.start, goal), sst, [](const Pose2<double>& p) { return p; });
+}
+
+}  // namespace
+
+Command plan_command() {
+  Command c("plan", "Plans a path over a heightmap with a learned local-motion model and writes the\n"
+                    "plan as JSON (and a picture of the terrain, the tree and the path coloured by\n"
+                    "each motion's success probability). Exit status 3: no path within the budget.\n"
+                    "  rover:     RRT or RRT* over positions with the start's heading, survival risk\n"
+                    "  diffdrive: SST over poses with unicycle controls held 1 s, one unit per edge");
+  c.required("setup", "rover|diffdrive", "robot and model setup")
+      .required("map", "FILE.{png,npy}", "heightmap")
+      .required("resolution", "M", "metres per cell of the heightmap")
+      .option("z-scale", "M", "PNG only: metres at the largest grey value", "1")
+      .required("weights", "W.safetensors", "network weights for the setup (lmp weights writes untrained ones)")
+      .required("start", "x,y,theta", "start pose (metres, radians)")
+      .required("goal", "x,y[,theta]", "goal position, and heading for diffdrive")
+      .option("goal-tolerance", "M", "goal radius in metres (default: 0.3 rover, 0.1 diffdrive)")
+      .option("heading-tolerance", "RAD", "diffdrive, with a goal heading: radians", "0.3")
+      .option("planner", "rrt|rrtstar|sst", "planner (default: rrtstar rover, sst diffdrive)")
+      .option("tau", "T", "feasibility threshold in (0, 1) (default: 0.5 rover, 0.98 diffdrive)")
+      .option("range", "M", "rover: longest motion in metres", "0.45")
+      .option("time", "S", "wall-clock budget in seconds", "10")
+      .option("iterations", "N", "iteration budget (default: none)")
+      .option("seed", "N", "random seed; the same seed gives the same plan", "0")
+      .required("out", "PLAN.json", "plan to write")
+      .option("picture", "PLAN.png", "picture to write");
+  return c;
+}
+
+int run_plan(const Command& c) {
+  const std::string setup = c.text("setup");
+  if (setup != "rover" && setup != "diffdrive") c.fail("--setup must be rover or diffdrive, got '" + setup + "'");
+  const bool rover = setup == "rover";
+  auto map = std::make_shared<const Heightmap>(
+      read_heightmap(c.text("map"), {.resolution = c.positive("resolution"), .height_scale = c.positive("z-scale")}));
+  Query q;
+  const auto start = numbers(c, "start", 3, 3);
+  const auto goal = numbers(c, "goal", 2, 3);
+  q.start = {start[0], start[1], wrap_angle(start[2])};
+  q.goal = {goal[0], goal[1], goal.size() == 3 ? wrap_angle(goal[2]) : 0.0};
+  q.goal_heading = goal.size() == 3;
+  if (rover && q.goal_heading) c.fail("--goal takes x,y for the rover: it plans with the start's heading fixed");
+  for (const auto& [p, what] : {std::pair{q.start.position(), "start"}, std::pair{q.goal.position(), "goal"}}) {
+    if (!map->contains(p.x(), p.y())) {
+      c.fail(std::string("the ") + what + " (" + std::to_string(p.x()) + ", " + std::to_string(p.y()) +
+             ") lies outside the map, which spans (" + std::to_string(map->origin().x()) + ", " +
+             std::to_string(map->origin().y()) + ") to (" + std::to_string((map->origin() + map->extent()).x()) + ", " +
+             std::to_string((map->origin() + map->extent()).y()) + ")");
+    }
+  }
+  q.tolerance = c.is_set("goal-tolerance") ? c.positive("goal-tolerance")
+                                           : (rover ? RoverSetup::goal_tolerance : DiffDriveSetup::goal_tolerance);
+  q.tau = c.is_set("tau") ? c.real("tau") : (rover ? RoverSetup::tau : DiffDriveSetup::tau);
+  if (!(q.tau > 0 && q.tau < 1)) c.fail("--tau must lie in (0, 1), got " + c.text("tau"));
+  q.budget.max_wall_seconds = c.positive("time");
+  if (c.is_set("iterations")) {
+    const auto n = c.integer("iterations");
+    if (n <= 0) c.fail("--iterations must be positive, got " + c.text("iterations"));
+    q.budget.max_iterations = std::size_t(n);
+  }
+  q.seed = c.seed("seed");
+  return rover ? plan_rover(c, map, q) : plan_diffdrive(c, map, q);
+}
+
+Command weights_command() {
+  Command c("weights", "Writes a freshly initialised network for a setup (He-uniform weights, zero\n"
+                       "biases): the starting point of training. Its estimates mean nothing yet.");
+  c.required("setup", "rover|diffdrive", "which network")
+      .option("seed", "N", "random seed of the initialisation", "0")
+      .required("out", "W.safetensors", "weights to write");
+  return c;
+}
+
+int run_weights(const Command& c) {
+  const std::string setup = c.text("setup");
+  const auto write = [&]<class Net>(Net& net) {
+    nn::initialise(net, c.seed("seed"));
+    nn::save_weights(net, c.text("out"));
+    std::cout << "wrote " << c.text("out") << ": untrained " << Net::Arch::name << " (" << Net::parameter_count
+              << " parameters)\n";
+  };
+  if (setup == "rover") {
+    auto net = std::make_unique<RoverSetup::Net>();
+    write(*net);
+  } else if (setup == "diffdrive") {
+    auto net = std::make_unique<DiffDriveSetup::Net>();
+    write(*net);
+  } else {
+    c.fail("--setup must be rover or diffdrive, got '" + setup + "'");
+  }
+  return 0;
+}
+
+}  // namespace lmp::cli
