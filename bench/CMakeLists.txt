@@ -13,6 +13,18 @@ function(lmp_add_benchmark name)
 endfunction()
 lmp_add_benchmark(bench_terrain)
 lmp_add_benchmark(bench_nn)
+lmp_add_benchmark(bench_planners)
+
+# OMPL as the baseline of bench_planners, built only when found (Debian: libompl-dev).
+find_package(ompl QUIET)
+if(ompl_FOUND OR OMPL_FOUND)
+  target_include_directories(bench_planners SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(bench_planners PRIVATE ${OMPL_LIBRARIES})
+  target_compile_definitions(bench_planners PRIVATE LMP_BENCH_OMPL)
+  message(STATUS "lmp: bench_planners compares against OMPL ${OMPL_VERSION}")
+else()
+  message(STATUS "lmp: OMPL not found (apt-get install libompl-dev); bench_planners runs without it")
+endif()
 
 # LibTorch as the baseline of bench_nn, built only when found (Debian: libtorch-dev).
 find_package(Torch QUIET CONFIG)

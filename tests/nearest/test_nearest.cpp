@@ -89,7 +89,10 @@ TEST_CASE_TEMPLATE("removed states leave every later query; the rest still agree
       if (nearest == states.size() || space.distance(q, states[i]) < space.distance(q, states[nearest])) nearest = i;
     }
     CAPTURE(n);
-    REQUIRE(nearest < states.size());
+    if (nearest == states.size()) {  // every state so far removed
+      CHECK_THROWS_AS((void)tree.nearest(q), std::logic_error);
+      continue;
+    }
     CHECK(tree.nearest(q) == nearest);
     CHECK(linear.nearest(q) == nearest);
     tree.within(q, radius, a);

@@ -1,0 +1,325 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+
+// lmp's planners side by side with OMPL 1.5's (when found) on the same problem, model and cost:
+// the plane [0, 10]^2 with a risk field and a disc obstacle, survival risk, tau = 0.5, range
+// 0.45 m. Models: the analytic field itself (cheap), and the same field behind a fixed busy
+// cost of 1 us or 100 us per full call (emulating a CNN: lmp pays it once per node through
+// features(), OMPL once per motion check and once per motion cost). Every run gets the same
+// CPU-time budget; counters are rates per CPU-second of the planning thread.
+//
+// Counters: iters/s, calls/iter (full model calls: features() for lmp, every check and cost for
+// OMPL), heads/iter (lmp's cheap per-motion estimates), cost (best survival risk found),
+// bytes/node (heap growth during the solve over the tree size), nodes.
+#include <benchmark/benchmark.h>
+#include <malloc.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <new>
+
+#include <lmp/cost/edge_costs.hpp>
+#include <lmp/model/setups.hpp>
+#include <lmp/nn/initialise.hpp>
+#include <lmp/planner/rrt.hpp>
+#include <lmp/planner/rrt_star.hpp>
+#include <lmp/planner/sst.hpp>
+#include <lmp/terrain/obstacle_maps.hpp>
+#include <lmp/terrain/terrain_families.hpp>
+
+#ifdef LMP_BENCH_OMPL
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/OptimizationObjective.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/planners/rrt/RRT.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+#endif
+
+// Heap bytes in use, for bytes per tree node.
+namespace {
+std::atomic<std::size_t> heap_in_use{0};
+}  // namespace
+void* operator new(std::size_t n) {
+  void* p = std::malloc(n ? n : 1);
+  if (!p) throw std::bad_alloc();
+  heap_in_use += malloc_usable_size(p);
+  return p;
+}
+void operator delete(void* p) noexcept {
+  if (p) heap_in_use -= malloc_usable_size(p);
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
+void* operator new(std::size_t n, std::align_val_t a) {
+  const std::size_t align = std::max(std::size_t(a), sizeof(void*));
+  void* p = std::aligned_alloc(align, (std::max<std::size_t>(n, 1) + align - 1) / align * align);
+  if (!p) throw std::bad_alloc();
+  heap_in_use += malloc_usable_size(p);
+  return p;
+}
+void operator delete(void* p, std::align_val_t) noexcept { operator delete(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { operator delete(p); }
+
+namespace {
+using State = Eigen::Vector2d;
+constexpr double cpu_budget = 1.0;  // seconds per run
+
+// Risk per metre: a floor and a hill, plus a disc of radius 1.5 at (5, 5) that no motion may
+// touch. p = exp(-risk integral), 0 through the disc.
+struct RiskyDisc {
+  using Features = char;
+  [[nodiscard]] Features features(const State&) const { return 0; }
+  [[nodiscard]] lmp::MotionEstimate estimate(Features, const State& a, const State& b) const {
+    const State d = b - a;
+    const double t = d.squaredNorm() > 0 ? std::clamp((State(5, 5) - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+    if ((a + t * d - State(5, 5)).norm() < 1.5) return {0, 0};
+    double risk = 0;
+    for (int k = 0; k < 4; ++k) {
+      const State p = a + d * ((k + 0.5) / 4);
+      risk += 0.05 + 0.5 * std::exp(-0.5 * (p - State(3, 7)).squaredNorm());
+    }
+    return {std::exp(-risk / 4 * d.norm()), d.norm()};
+  }
+};
+
+void spin(double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+  }
+}
+
+// RiskyDisc with a busy cost per features() call: the expensive trunk of a CNN.
+template <int Microseconds>
+struct Busy : RiskyDisc {
+  [[nodiscard]] Features features(const State& q) const {
+    spin(Microseconds * 1e-6);
+    return RiskyDisc::features(q);
+  }
+};
+
+const lmp::Goal<State> goal{{9, 9}, 0.3};
+const State start(1, 1);
+lmp::R2Space<double> plane() { return lmp::R2Space<double>(lmp::Box<double, 2>({0, 0}, {10, 10})); }
+
+void report(benchmark::State& state, const lmp::PlannerStats& s, double cpu, double cost, std::size_t bytes) {
+  const double iterations = double(s.iterations);
+  state.counters["iters/s"] = iterations / cpu;
+  state.counters["calls/iter"] = double(s.features_calls) / iterations;
+  state.counters["heads/iter"] = double(s.estimate_calls) / iterations;
+  state.counters["cost"] = cost;
+  state.counters["nodes"] = double(s.tree_size);
+  state.counters["bytes/node"] = double(bytes) / double(s.tree_size);
+}
+
+template <class Model>
+void lmp_rrt(benchmark::State& state) {
+  // An unreachable goal (in the disc) keeps Rrt, which stops at its first solution, busy.
+  for (auto _ : state) {
+    const std::size_t heap0 = heap_in_use;
+    lmp::Rrt<lmp::R2Space<double>, Model, lmp::SurvivalRisk> planner(
+        plane(), Model{}, {}, {.range = 0.45, .tau = 0.5, .budget = {.max_cpu_seconds = cpu_budget}});
+    const double cpu0 = lmp::detail::thread_cpu_seconds();
+    const auto plan = planner.solve(start, {{5, 5}, 0.3});
+    report(state, plan.stats, lmp::detail::thread_cpu_seconds() - cpu0, plan.cost, heap_in_use - heap0);
+  }
+}
+
+template <class Model>
+void lmp_rrt_star(benchmark::State& state) {
+  for (auto _ : state) {
+    const std::size_t heap0 = heap_in_use;
+    lmp::RrtStar<lmp::R2Space<double>, Model, lmp::SurvivalRisk> planner(
+        plane(), Model{}, {}, {.range = 0.45, .tau = 0.5, .budget = {.max_cpu_seconds = cpu_budget}});
+    const double cpu0 = lmp::detail::thread_cpu_seconds();
+    const auto plan = planner.solve(start, goal);
+    report(state, plan.stats, lmp::detail::thread_cpu_seconds() - cpu0, plan.cost, heap_in_use - heap0);
+  }
+}
+
+#ifdef LMP_BENCH_OMPL
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+State vec(const ob::State* s) {
+  const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+  return {v->values[0], v->values[1]};
+}
+
+// One full model call, counted.
+template <class Model>
+struct Counted {
+  Model model;
+  mutable std::size_t calls = 0;
+  lmp::MotionEstimate operator()(const ob::State* a, const ob::State* b) const {
+    ++calls;
+    const State qa = vec(a), qb = vec(b);
+    return model.estimate(model.features(qa), qa, qb);
+  }
+};
+
+template <class Model>
+class ModelValidator : public ob::MotionValidator {
+ public:
+  ModelValidator(const ob::SpaceInformationPtr& si, std::shared_ptr<Counted<Model>> model)
+      : ob::MotionValidator(si), model_(std::move(model)) {}
+  bool checkMotion(const ob::State* a, const ob::State* b) const override {
+    const bool ok = (*model_)(a, b).success > 0.5;
+    ok ? ++valid_ : ++invalid_;
+    return ok;
+  }
+  bool checkMotion(const ob::State* a, const ob::State* b, std::pair<ob::State*, double>& last) const override {
+    const bool ok = checkMotion(a, b);
+    if (!ok) {
+      si_->copyState(last.first, a);
+      last.second = 0;
+    }
+    return ok;
+  }
+
+ private:
+  std::shared_ptr<Counted<Model>> model_;
+};
+
+template <class Model>
+class RiskObjective : public ob::OptimizationObjective {
+ public:
+  RiskObjective(const ob::SpaceInformationPtr& si, std::shared_ptr<Counted<Model>> model)
+      : ob::OptimizationObjective(si), model_(std::move(model)) {}
+  ob::Cost stateCost(const ob::State*) const override { return identityCost(); }
+  ob::Cost motionCost(const ob::State* a, const ob::State* b) const override {
+    const double p = (*model_)(a, b).success;
+    return ob::Cost(lmp::SurvivalRisk{}({p, 0}, 0));
+  }
+
+ private:
+  std::shared_ptr<Counted<Model>> model_;
+};
+
+// Counts the planner's iterations: every iteration draws one uniform sample or one goal sample.
+class CountingSampler : public ob::StateSampler {
+ public:
+  CountingSampler(const ob::StateSpace* space, std::size_t& count)
+      : ob::StateSampler(space), inner_(space->allocDefaultStateSampler()), count_(count) {}
+  void sampleUniform(ob::State* s) override { ++count_, inner_->sampleUniform(s); }
+  void sampleUniformNear(ob::State* s, const ob::State* near, double d) override { inner_->sampleUniformNear(s, near, d); }
+  void sampleGaussian(ob::State* s, const ob::State* mean, double sd) override { inner_->sampleGaussian(s, mean, sd); }
+
+ private:
+  ob::StateSamplerPtr inner_;
+  std::size_t& count_;
+};
+
+template <class Planner, class Model>
+void ompl_planner(benchmark::State& state, bool reachable) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  for (auto _ : state) {
+    const std::size_t heap0 = heap_in_use;
+    std::size_t samples = 0;
+    auto space = std::make_shared<ob::RealVectorStateSpace>(2);
+    space->setBounds(0, 10);
+    space->setStateSamplerAllocator([&](const ob::StateSpace* s) { return std::make_shared<CountingSampler>(s, samples); });
+    auto si = std::make_shared<ob::SpaceInformation>(space);
+    auto model = std::make_shared<Counted<Model>>();
+    si->setStateValidityChecker([](const ob::State*) { return true; });
+    si->setMotionValidator(std::make_shared<ModelValidator<Model>>(si, model));
+    si->setup();
+    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+    ob::ScopedState<> s(space), g(space);
+    s[0] = start.x(), s[1] = start.y();
+    const State target = reachable ? goal.state : State(5, 5);
+    g[0] = target.x(), g[1] = target.y();
+    pdef->setStartAndGoalStates(s, g, goal.tolerance);
+    pdef->setOptimizationObjective(std::make_shared<RiskObjective<Model>>(si, model));
+    auto planner = std::make_shared<Planner>(si);
+    planner->setRange(0.45);
+    planner->setGoalBias(0.05);
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+    const double cpu0 = lmp::detail::thread_cpu_seconds();
+    planner->solve(ob::PlannerTerminationCondition([&] { return lmp::detail::thread_cpu_seconds() - cpu0 >= cpu_budget; }));
+    const double cpu = lmp::detail::thread_cpu_seconds() - cpu0;
+    ob::PlannerData data(si);
+    planner->getPlannerData(data);
+    lmp::PlannerStats stats;
+    stats.iterations = std::size_t(double(samples) / (1 - 0.05));  // goal samples are not counted
+    if constexpr (std::is_same_v<Planner, og::RRTstar>) stats.iterations = planner->numIterations();
+    stats.features_calls = model->calls;
+    stats.tree_size = data.numVertices();
+    double cost = std::numeric_limits<double>::infinity();
+    if (pdef->hasExactSolution()) cost = pdef->getSolutionPath()->cost(pdef->getOptimizationObjective()).value();
+    report(state, stats, cpu, cost, heap_in_use - heap0);
+  }
+}
+#endif
+
+// With the RoverNet: the paper's 120 s tree of 10,000 edges. tau = 0 so that every in-range
+// motion joins the tree whatever the (untrained) weights say: the network's work is the same.
+void lmp_rrt_star_rovernet(benchmark::State& state) {
+  using Setup = lmp::RoverSetup;
+  auto net = std::make_shared<Setup::Net>();
+  lmp::nn::initialise(*net, 1);
+  auto map = std::make_shared<const lmp::Heightmap>(
+      lmp::generate_terrain({.family = lmp::TerrainFamily::bumps, .size = 10, .cells = 500, .seed = 3}));
+  for (auto _ : state) {
+    const std::size_t heap0 = heap_in_use;
+    lmp::RrtStar<Setup::Space, Setup::Model, lmp::SurvivalRisk> planner(
+        plane(), Setup::Model(net, map, Setup::geometry), {},
+        {.range = 0.45, .tau = 0.0, .budget = {.max_iterations = std::size_t(state.range(0))}});
+    const double cpu0 = lmp::detail::thread_cpu_seconds();
+    const auto plan = planner.solve(start, {{9, 9}, 0.3});
+    const double cpu = lmp::detail::thread_cpu_seconds() - cpu0;
+    report(state, plan.stats, cpu, plan.cost, heap_in_use - heap0);
+    state.counters["cpu_s"] = cpu;
+    state.counters["cpu_s/10k_nodes"] = cpu / double(plan.stats.tree_size) * 1e4;
+  }
+}
+
+// SST with the DiffDriveNet through the paper's door (untrained weights, tau = 0: the work of
+// the network is the same whatever it predicts).
+void lmp_sst_diffdrivenet(benchmark::State& state) {
+  using Setup = lmp::DiffDriveSetup;
+  auto net = std::make_shared<Setup::Net>();
+  lmp::nn::initialise(*net, 1);
+  auto map = std::make_shared<const lmp::Heightmap>(lmp::door_map({}));
+  for (auto _ : state) {
+    const std::size_t heap0 = heap_in_use;
+    lmp::Sst<Setup::System, Setup::Model, lmp::EdgeCount> planner(
+        Setup::System(Setup::Space(lmp::Box<double, 2>({0, 0}, {5, 5}), Setup::heading_weight)),
+        Setup::Model(net, map, Setup::geometry), {}, {.tau = 0.0, .budget = {.max_cpu_seconds = cpu_budget}});
+    const double cpu0 = lmp::detail::thread_cpu_seconds();
+    const auto plan = planner.solve({1.5, 4.0, -1.5708}, {{4.0, 2.0, 0.0}, 0.1});
+    report(state, plan.stats, lmp::detail::thread_cpu_seconds() - cpu0, plan.cost, heap_in_use - heap0);
+  }
+}
+}  // namespace
+
+#define LMP_PLANNER_BENCH(fn, ...) BENCHMARK_TEMPLATE(fn, __VA_ARGS__)->Iterations(1)->Unit(benchmark::kMillisecond)
+LMP_PLANNER_BENCH(lmp_rrt, RiskyDisc);
+LMP_PLANNER_BENCH(lmp_rrt, Busy<1>);
+LMP_PLANNER_BENCH(lmp_rrt, Busy<100>);
+LMP_PLANNER_BENCH(lmp_rrt_star, RiskyDisc);
+LMP_PLANNER_BENCH(lmp_rrt_star, Busy<1>);
+LMP_PLANNER_BENCH(lmp_rrt_star, Busy<100>);
+#ifdef LMP_BENCH_OMPL
+void ompl_rrt(benchmark::State& state, auto model) {
+  ompl_planner<og::RRT, decltype(model)>(state, false);
+}
+void ompl_rrt_star(benchmark::State& state, auto model) {
+  ompl_planner<og::RRTstar, decltype(model)>(state, true);
+}
+BENCHMARK_CAPTURE(ompl_rrt, RiskyDisc, RiskyDisc{})->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ompl_rrt, Busy<1>, Busy<1>{})->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ompl_rrt, Busy<100>, Busy<100>{})->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ompl_rrt_star, RiskyDisc, RiskyDisc{})->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ompl_rrt_star, Busy<1>, Busy<1>{})->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ompl_rrt_star, Busy<100>, Busy<100>{})->Iterations(1)->Unit(benchmark::kMillisecond);
+#endif
+BENCHMARK(lmp_rrt_star_rovernet)->Arg(10'500)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(lmp_sst_diffdrivenet)->Iterations(1)->Unit(benchmark::kMillisecond);
