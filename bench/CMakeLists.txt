@@ -9,7 +9,7 @@ function(lmp_add_benchmark name)
   target_link_libraries(${name} PRIVATE lmp::lmp lmp_warnings benchmark::benchmark_main)
   # GCC 12 warns falsely inside its own AVX-512 intrinsics once Eigen's kernels are inlined.
   target_compile_options(${name} PRIVATE -O3 -march=native
-                         "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized;-Wno-uninitialized>")
+                         "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized;-Wno-uninitialized;-Wno-aggressive-loop-optimizations>")
 endfunction()
 lmp_add_benchmark(bench_terrain)
 lmp_add_benchmark(bench_nn)
@@ -19,7 +19,10 @@ lmp_add_benchmark(bench_planners)
 find_package(ompl QUIET)
 if(ompl_FOUND OR OMPL_FOUND)
   target_include_directories(bench_planners SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-  target_link_libraries(bench_planners PRIVATE ${OMPL_LIBRARIES})
+  # OMPL_LIBRARIES also names Boost's development libraries, which libompl-dev does not pull
+  # in; libompl itself is the first entry and carries its own runtime dependencies.
+  list(GET OMPL_LIBRARIES 0 lmp_ompl_library)
+  target_link_libraries(bench_planners PRIVATE ${lmp_ompl_library})
   target_compile_definitions(bench_planners PRIVATE LMP_BENCH_OMPL)
   message(STATUS "lmp: bench_planners compares against OMPL ${OMPL_VERSION}")
 else()
