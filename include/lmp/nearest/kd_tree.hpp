@@ -64,7 +64,8 @@ class KdTreeIndex {
   [[nodiscard]] std::size_t live() const { return states_.size() - removed_count_; }
   [[nodiscard]] const State& state(std::size_t i) const { return states_[i]; }
 
-  /// The nearest state's number (the smallest among equals). \throws std::logic_error if empty.
+  /// The nearest state's number (the smallest among equals, unless the embedding is isometric:
+  /// then the kd-tree's pick among exact ties). \throws std::logic_error if empty.
   [[nodiscard]] std::size_t nearest(const State& q) const {
     if (live() == 0) throw std::logic_error("KdTreeIndex::nearest: the index is empty");
     const auto e = embed(q);
@@ -73,6 +74,7 @@ class KdTreeIndex {
     nanoflann::KNNResultSet<Scalar, std::uint32_t> result(1);
     result.init(&candidate, &squared);
     tree_->findNeighbors(result, e.data(), nanoflann::SearchParams());
+    if constexpr (isometric_embedding<S>()) return candidate;  // ties: the kd-tree's choice
     const Scalar bound = space_.distance(q, states_[candidate]);
     std::size_t best = candidate;
     Scalar best_distance = bound;

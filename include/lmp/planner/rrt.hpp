@@ -59,7 +59,7 @@ class Rrt {
     tree.clear();
     Plan<State> plan;
     PlannerStats& stats = plan.stats;
-    const detail::BudgetClock clock(params_.budget);
+    detail::BudgetClock clock(params_.budget);
     const auto add = [&](const State& q, std::size_t parent, MotionEstimate e, double edge_cost, double cost) {
       tree.push_back({q, parent, e, edge_cost, cost, std::nullopt});
       nearest.add(q);

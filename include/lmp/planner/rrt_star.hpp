@@ -74,7 +74,7 @@ class RrtStar {
     trace_.clear();
     Plan<State> plan;
     PlannerStats& stats = plan.stats;
-    const detail::BudgetClock clock(params_.budget);
+    detail::BudgetClock clock(params_.budget);
     add(nearest, start, 0, {1, 0}, 0, 0);
     std::vector<std::size_t> goal_nodes;
     if (reaches(space_, goal, start)) goal_nodes.push_back(0);

@@ -80,7 +80,7 @@ class Sst {
     witness_rep_.clear();
     ControlPlan<State, Control> best;
     PlannerStats stats;
-    const detail::BudgetClock clock(params_.budget);
+    detail::BudgetClock clock(params_.budget);
 
     add_node(active, {.state = start, .parent = 0});
     witnesses.add(start);

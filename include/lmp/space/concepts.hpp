@@ -35,4 +35,16 @@ concept ConfigurationSpace =
       } -> std::same_as<Eigen::Matrix<typename S::Scalar, S::embedding_dimension, 1>>;
     };
 
+/// Whether Euclidean distances between embeddings equal the space's distances (a space says so
+/// with `static constexpr bool embedding_is_isometric = true`); else they only bound them from
+/// below, and nearest-neighbour indices refine their candidates with the space's metric.
+template <class S>
+constexpr bool isometric_embedding() {
+  if constexpr (requires { S::embedding_is_isometric; }) {
+    return S::embedding_is_isometric;
+  } else {
+    return false;
+  }
+}
+
 }  // namespace lmp

@@ -20,6 +20,8 @@ class R2Space {
   using State = Eigen::Matrix<T, 2, 1>;
   static constexpr int dimension = 2;
   static constexpr int embedding_dimension = 2;
+  /// The embedding is the state itself: Euclidean distances in it are the space's distances.
+  static constexpr bool embedding_is_isometric = true;
 
   explicit R2Space(Box<T, 2> bounds) : bounds_(std::move(bounds)) {}
 
