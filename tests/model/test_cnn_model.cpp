@@ -46,7 +46,8 @@ TEST_CASE("rover model: features and heads equal the network on the patch, targe
   CHECK((features - net->features(patch.data(), ws)).norm() == 0.0);
   // 0.3 m straight ahead is (0.3, 0); 0.2 m to the left is (0, 0.2); behind-right (-0.1, -0.25).
   const Eigen::Vector2d ahead(std::cos(heading), std::sin(heading)), left(-std::sin(heading), std::cos(heading));
-  for (const auto& [forward, leftward] : std::vector<std::pair<double, double>>{{0.3, 0}, {0, 0.2}, {-0.1, -0.25}}) {
+  for (const auto& offset : std::vector<std::pair<double, double>>{{0.3, 0}, {0, 0.2}, {-0.1, -0.25}}) {
+    const double forward = offset.first, leftward = offset.second;  // clang 14: no bindings in CAPTURE
     CAPTURE(forward);
     CAPTURE(leftward);
     const Eigen::Vector2d target = q + forward * ahead + leftward * left;
@@ -97,7 +98,7 @@ TEST_CASE("diffdrive model: raw-height patch at the pose, controls encoded as (v
   CHECK(model.estimate(f, q, {0.2, 0}).success == 0.0);
 }
 
-TEST_CASE("cnn model: copies on threads give the same estimates as one copy in turn") {
+TEST_CASE("threads: copies of a CnnModel give the same estimates as one copy in turn") {
   const lmp::RoverSetup::Model model(network<lmp::RoverSetup::Net>(4), terrain(), lmp::RoverSetup::geometry);
   std::vector<Eigen::Vector2d> starts;
   for (int i = 0; i < 8; ++i) starts.push_back(Eigen::Vector2d(1 + 0.5 * i, 2 + 0.3 * i));
