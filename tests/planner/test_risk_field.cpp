@@ -94,6 +94,6 @@ TEST_CASE("rrt* with the survival risk approaches Dijkstra's cost on a fine grid
     sum += plan.edge_costs[i];
   }
   CHECK(plan.cost == doctest::Approx(sum));
-  const auto& trace = planner.cost_trace();
+  const auto& trace = plan.stats.cost_trace;
   for (std::size_t i = 1; i < trace.size(); ++i) CHECK(trace[i].cost < trace[i - 1].cost);
 }

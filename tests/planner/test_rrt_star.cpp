@@ -43,7 +43,7 @@ TEST_CASE("rrt*: converges to within 2% of the exact shortest path, never below 
   }
   CHECK(plan.cost == doctest::Approx(length));
   // Anytime: the best cost never increases.
-  const auto& trace = planner.cost_trace();
+  const auto& trace = plan.stats.cost_trace;
   REQUIRE(!trace.empty());
   for (std::size_t i = 1; i < trace.size(); ++i) CHECK(trace[i].cost < trace[i - 1].cost);
   CHECK(trace.back().cost == doctest::Approx(plan.cost));

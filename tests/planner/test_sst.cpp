@@ -116,6 +116,10 @@ TEST_CASE("sst: an anytime plan improves with iterations; the same seed gives th
   REQUIRE(short_run.solved);
   REQUIRE(long_run.solved);
   CHECK(long_run.cost <= short_run.cost);
+  const auto& trace = long_run.stats.cost_trace;
+  REQUIRE(!trace.empty());
+  for (std::size_t i = 1; i < trace.size(); ++i) CHECK(trace[i].cost < trace[i - 1].cost);
+  CHECK(trace.back().cost == long_run.cost);
   const auto again = cost_after(3000, 1);
   CHECK(again.states == short_run.states);
   CHECK(again.controls == short_run.controls);

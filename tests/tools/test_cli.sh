@@ -126,7 +126,7 @@ if plan["solved"]:
 PY
 plan_rover --seed 5 --iterations 300 >/dev/null 2>&1; cp "$dir/plan.json" "$dir/first.json"
 plan_rover --seed 5 --iterations 300 >/dev/null 2>&1
-"$lmp_python" -c 'import json,sys; a,b=(json.load(open(f)) for f in sys.argv[1:]); [d["stats"].pop(k) for d in (a,b) for k in ("seconds","first_solution_seconds")]; sys.exit(a!=b)' \
+"$lmp_python" -c 'import json,sys; a,b=(json.load(open(f)) for f in sys.argv[1:]); [d["stats"].pop(k) for d in (a,b) for k in ("seconds","first_solution_seconds","cost_trace")]; sys.exit(a!=b)' \
   "$dir/first.json" "$dir/plan.json" && ok || bad "the same seed and iteration budget give the same plan"
 "$lmp" terrain --family bumps --size 1 --cells 160 --max-height 0.02 --out "$dir/flat.npy" >/dev/null
 "$lmp" plan --setup diffdrive --map "$dir/flat.npy" --resolution 0.00625 --weights "$dir/dd.safetensors" \

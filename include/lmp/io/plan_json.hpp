@@ -32,7 +32,12 @@ inline nlohmann::json stats_json(const PlannerStats& s) {
           {"rejected_out_of_range", s.rejected_out_of_range},
           {"pruned", s.pruned},
           {"seconds", s.seconds},
-          {"first_solution_seconds", json_number(s.first_solution_seconds)}};
+          {"first_solution_seconds", json_number(s.first_solution_seconds)},
+          {"cost_trace", [&] {
+             nlohmann::json trace = nlohmann::json::array();
+             for (const auto& p : s.cost_trace) trace.push_back({{"iteration", p.iteration}, {"seconds", p.seconds}, {"cost", p.cost}});
+             return trace;
+           }()}};
 }
 
 /// A plan as JSON: `solved`, `states` ([[x, y, theta], ...]; `pose(state)` gives each as a

@@ -35,6 +35,13 @@ bool reaches(const Space& space, const Goal<State>& goal, const State& q) {
   }
 }
 
+/// One point of the anytime trace: the best solution's cost after `iteration` iterations.
+struct CostPoint {
+  std::size_t iteration;
+  double seconds;
+  double cost;
+};
+
 /// What a planner did, for users and benchmarks.
 struct PlannerStats {
   std::size_t iterations = 0;
@@ -46,6 +53,7 @@ struct PlannerStats {
   std::size_t pruned = 0;                 ///< nodes removed again (Sst's dominated leaves)
   double seconds = 0;                   ///< wall time of solve()
   double first_solution_seconds = std::numeric_limits<double>::quiet_NaN();
+  std::vector<CostPoint> cost_trace;  ///< every improvement of the best solution's cost
 };
 
 /// A path of local motions: states[0] is the start; edge i goes from states[i] to states[i+1].

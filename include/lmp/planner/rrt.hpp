@@ -95,6 +95,7 @@ class Rrt {
       if (!reached && reaches(space_, goal, to)) {
         reached = added;
         stats.first_solution_seconds = clock.wall_seconds();
+        stats.cost_trace.push_back({stats.iterations, stats.first_solution_seconds, tree[added].cost});
       }
     }
     stats.tree_size = tree.size();

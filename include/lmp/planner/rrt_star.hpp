@@ -33,13 +33,6 @@ struct RrtStarParams {
   Budget budget{.max_iterations = 10'000};
 };
 
-/// One point of the anytime trace: the best solution's cost after `iteration` iterations.
-struct CostPoint {
-  std::size_t iteration;
-  double seconds;
-  double cost;
-};
-
 /// RRT* over local motions (Karaman & Frazzoli 2011, Alg. 6): each new state takes the parent
 /// that minimises its cost among the neighbours within r(n) = min(range, gamma (log n / n)^(1/d))
 /// (their Thm. 38 asks gamma > (2 (1 + 1/d))^(1/d) (free volume / unit-ball volume)^(1/d)),
@@ -63,15 +56,11 @@ class RrtStar {
   /// The edges of the last solve()'s tree.
   [[nodiscard]] std::vector<TreeEdge<State>> tree_edges() const { return detail::tree_edges(tree_); }
 
-  /// The best solution's cost over the iterations of the last solve().
-  [[nodiscard]] const std::vector<CostPoint>& cost_trace() const { return trace_; }
-
   Plan<State> solve(const State& start, const Goal<State>& goal) {
     detail::check_query(space_, start, goal);
     Rng rng(params_.seed);
     Nearest nearest(space_);
     tree_.clear();
-    trace_.clear();
     Plan<State> plan;
     PlannerStats& stats = plan.stats;
     detail::BudgetClock clock(params_.budget);
@@ -148,7 +137,7 @@ class RrtStar {
       for (const std::size_t g : goal_nodes) now_best = std::min(now_best, tree_[g].cost);
       if (now_best < best) {
         best = now_best;
-        trace_.push_back({stats.iterations, clock.wall_seconds(), best});
+        stats.cost_trace.push_back({stats.iterations, clock.wall_seconds(), best});
       }
     }
     stats.tree_size = tree_.size();
@@ -212,7 +201,6 @@ class RrtStar {
   C cost_;
   RrtStarParams params_;
   std::vector<Node> tree_;
-  std::vector<CostPoint> trace_;
 };
 
 }  // namespace lmp

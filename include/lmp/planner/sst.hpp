@@ -90,6 +90,7 @@ class Sst {
       if (!best.solved) stats.first_solution_seconds = clock.wall_seconds();
       best.states.clear(), best.estimates.clear(), best.edge_costs.clear(), best.controls.clear();
       extract(node, best);
+      stats.cost_trace.push_back({stats.iterations, clock.wall_seconds(), best.cost});
     };
     improve(0);
 
