@@ -11,6 +11,9 @@ namespace lmp::cli {
 Command plan_command();
 int run_plan(const Command& c);
 
+Command collect_command();
+int run_collect(const Command& c);
+
 Command weights_command();
 int run_weights(const Command& c);
 

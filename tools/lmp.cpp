@@ -168,7 +168,8 @@ struct Entry {
 const std::vector<Entry>& commands() {
   static const std::vector<Entry> list = {
       {terrain_command, run_terrain}, {picture_command, run_picture},      {predict_command, run_predict},
-      {lmp::cli::plan_command, lmp::cli::run_plan}, {lmp::cli::weights_command, lmp::cli::run_weights}};
+      {lmp::cli::collect_command, lmp::cli::run_collect}, {lmp::cli::plan_command, lmp::cli::run_plan},
+      {lmp::cli::weights_command, lmp::cli::run_weights}};
   return list;
 }
 

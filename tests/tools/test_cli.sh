@@ -157,6 +157,26 @@ expect_error "plan: truncated weights" "truncated.safetensors" plan_rover --weig
 expect_error "plan: truncated map" "truncated.png: corrupt PNG" plan_rover --map "$dir/truncated.png"
 expect_error "weights: unknown setup" "--setup must be rover or diffdrive" "$lmp" weights --setup tank --out "$dir/w.safetensors"
 cmp -s "$dir/plan.json" "$dir/keep.json" && ok || bad "a failed plan left the existing plan untouched"
+# --- lmp collect ---------------------------------------------------------------------------
+collect() { "$lmp" collect --setup diffdrive --terrains 3 --motions 2500 --chunk 500 --seed 4 "$@"; }
+expect_success "collect, 1 thread" collect --threads 1 --out "$dir/ds1"
+expect_success "collect, 2 threads" collect --threads 2 --out "$dir/ds2"
+expect_success "collect, shard 0/2" collect --shard 0/2 --out "$dir/ds3"
+expect_success "collect, shard 1/2" collect --shard 1/2 --threads 2 --out "$dir/ds3"
+same_dataset() { diff -r "$1" "$2" >/dev/null; }
+same_dataset "$dir/ds1" "$dir/ds2" && ok || bad "collect: the thread count does not change the dataset"
+same_dataset "$dir/ds1" "$dir/ds3" && ok || bad "collect: two shards into one directory make the same dataset"
+rm "$dir/ds2/chunks/chunk-000003.npy"
+expect_success "collect resumes" collect --threads 2 --out "$dir/ds2"
+grep -q "2000 already there" "$dir/out" && ok || bad "collect: a resumed run skips the chunks already written"
+same_dataset "$dir/ds1" "$dir/ds2" && ok || bad "collect: a resumed run completes the same dataset"
+expect_error "collect: another dataset in the directory" "holds a different dataset" collect --seed 5 --out "$dir/ds1"
+expect_error "collect: zero threads" "--threads must be in [1, 256]" collect --threads 0 --out "$dir/ds4"
+expect_error "collect: zero motions" "--motions must be in" "$lmp" collect --setup diffdrive --terrains 3 --motions 0 --out "$dir/ds4"
+expect_error "collect: two terrains" "at least 3 terrains" "$lmp" collect --setup diffdrive --terrains 2 --motions 10 --out "$dir/ds4"
+expect_error "collect: bad shard" "--shard needs i/n" collect --shard 2/2 --out "$dir/ds4"
+expect_error "collect: malformed shard" "--shard needs i/n" collect --shard x --out "$dir/ds4"
+expect_error "collect: rover not built" "not part of this build" "$lmp" collect --setup rover --terrains 3 --motions 10 --out "$dir/ds4"
 cmp -s "$dir/p2.png" "$dir/keep.png" && ok || bad "a failed command left the existing output untouched"
 ls "$dir" | grep -q '\.tmp-' && bad "a temporary file was left behind" || ok
 

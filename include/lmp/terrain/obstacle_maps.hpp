@@ -34,7 +34,9 @@ inline Heightmap door_map(const DoorParameters& p) {
                                     std::pair{p.thickness, "thickness"}, std::pair{p.height, "height"}}) {
     if (!std::isfinite(value) || !(value > 0)) throw Error(std::string("door map: ") + what + " must be finite and positive");
   }
-  const int cells = int(std::lround(p.size / p.resolution));
+  const double cells_wanted = std::round(p.size / p.resolution);
+  if (!(cells_wanted <= double(1 << 15))) throw Error("obstacle map: cells per side must be in [8, 32768]");
+  const int cells = int(cells_wanted);
   if (cells < 1) throw Error("door map: the map has no cells");
   HeightArray h = HeightArray::Zero(cells, cells);
   for (int r = 0; r < cells; ++r) {
@@ -68,8 +70,10 @@ inline Heightmap random_obstacle_map(const ObstacleMapParameters& p) {
     throw Error("obstacle map: size and resolution must be finite and positive");
   }
   if (p.boxes < 0 || p.cylinders < 0 || p.walls < 0) throw Error("obstacle map: counts must be non-negative");
-  const int cells = int(std::lround(p.size / p.resolution));
-  if (cells < 8) throw Error("obstacle map: fewer than 8 cells per side");
+  const double cells_wanted = std::round(p.size / p.resolution);
+  if (!(cells_wanted <= double(1 << 15))) throw Error("obstacle map: cells per side must be in [8, 32768]");
+  const int cells = int(cells_wanted);
+  if (cells < 8 || cells > (1 << 15)) throw Error("obstacle map: cells per side must be in [8, 32768]");
   HeightArray h = HeightArray::Zero(cells, cells);
   Rng rng(p.seed);
   const auto height = [&] { return uniform01(rng) < p.low_share ? uniform(rng, 0.01, 0.03) : uniform(rng, 0.05, 0.2); };

@@ -1,0 +1,327 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <lmp/detail/file.hpp>
+#include <lmp/error.hpp>
+#include <lmp/io/npy.hpp>
+#include <lmp/terrain/heightmap.hpp>
+#include <lmp/terrain/obstacle_maps.hpp>
+#include <lmp/terrain/terrain_families.hpp>
+
+namespace lmp::data {
+
+/// Why a motion failed. `contact` is the differential drive's collision; the rest the rover's.
+enum class Failure : int { none = 0, contact = 1, stuck = 2, flipped = 3, timeout = 4, off_map = 5 };
+inline constexpr std::array<const char*, 6> failure_names{"none", "contact", "stuck", "flipped", "timeout", "off_map"};
+
+/// Which part of the data a terrain belongs to: datasets are split by terrain (Sec. V).
+enum class Split : int { train = 0, validation = 1, evaluation = 2 };
+inline constexpr std::array<const char*, 3> split_names{"train", "validation", "evaluation"};
+
+/// How to make a terrain again: the generator and its parameters (patches are cut from the
+/// terrain at training time, so a dataset holds only these references and the motions).
+struct TerrainRef {
+  std::string generator;         ///< "obstacles" (random_obstacle_map) or "family" (generate_terrain)
+  ObstacleMapParameters obstacles{};
+  TerrainParameters family{};
+  Split split = Split::train;
+
+  [[nodiscard]] Heightmap make() const {
+    return generator == "obstacles" ? random_obstacle_map(obstacles) : generate_terrain(family);
+  }
+};
+
+/// One labelled local motion. `motion` is (v, omega) for the differential drive and the target
+/// (x forward, y left) in the robot frame for the rover; `regression` is the distance travelled
+/// (diffdrive) or the duration of a successful motion (rover, NaN-free: 0 on failure).
+struct MotionRecord {
+  std::uint32_t terrain = 0;
+  double x = 0, y = 0, theta = 0;
+  std::array<double, 2> motion{};
+  bool success = false;
+  double regression = 0;
+  Failure failure = Failure::none;
+};
+
+inline constexpr std::array<const char*, 9> columns{"terrain", "x", "y", "theta", "motion0",
+                                                    "motion1", "success", "regression", "failure"};
+
+/// What a dataset directory's dataset.json holds.
+struct Manifest {
+  std::string setup;  ///< "diffdrive" or "rover"
+  std::uint64_t seed = 0;
+  std::size_t motions = 0;            ///< in the whole dataset
+  std::size_t motions_per_chunk = 1000;
+  std::vector<TerrainRef> terrains{};
+
+  [[nodiscard]] std::size_t chunks() const { return (motions + motions_per_chunk - 1) / motions_per_chunk; }
+  [[nodiscard]] std::size_t chunk_size(std::size_t c) const {
+    return std::min(motions_per_chunk, motions - c * motions_per_chunk);
+  }
+  /// The terrain of chunk c: chunks cycle through the terrains.
+  [[nodiscard]] std::size_t chunk_terrain(std::size_t c) const { return c % terrains.size(); }
+  /// The seed of chunk c's random choices: the same chunk is the same on any machine or shard.
+  [[nodiscard]] std::uint64_t chunk_seed(std::size_t c) const {
+    std::uint64_t z = seed * 0x9E3779B97F4A7C15ULL + c + 1;  // splitmix64
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+  }
+};
+
+/// Train / validation / evaluation by terrain, as in the paper (7/2/3 of 12, 3/1/2 of 6):
+/// a quarter (at least one) for evaluation, a sixth (at least one) for validation.
+/// \throws lmp::Error for fewer than three terrains.
+inline std::vector<Split> split_terrains(std::size_t count) {
+  if (count < 3) throw Error("dataset: at least 3 terrains are needed to split by terrain, got " + std::to_string(count));
+  const auto evaluation = std::max<std::size_t>(1, std::size_t(std::lround(count * 0.25)));
+  const auto validation = std::max<std::size_t>(1, std::size_t(std::lround(count / 6.0)));
+  std::vector<Split> s(count, Split::train);
+  for (std::size_t i = 0; i < evaluation; ++i) s[count - 1 - i] = Split::evaluation;
+  for (std::size_t i = 0; i < validation; ++i) s[count - 1 - evaluation - i] = Split::validation;
+  return s;
+}
+
+namespace detail {
+inline nlohmann::json terrain_json(const TerrainRef& t) {
+  nlohmann::json j{{"generator", t.generator}, {"split", split_names[std::size_t(t.split)]}};
+  if (t.generator == "obstacles") {
+    const auto& p = t.obstacles;
+    j["parameters"] = {{"size", p.size}, {"resolution", p.resolution}, {"boxes", p.boxes}, {"cylinders", p.cylinders},
+                       {"walls", p.walls}, {"low_share", p.low_share}, {"seed", p.seed}};
+  } else {
+    const auto& p = t.family;
+    j["parameters"] = {{"family", to_string(p.family)}, {"size", p.size}, {"cells", p.cells},
+                       {"max_height", p.max_height}, {"seed", p.seed}};
+  }
+  return j;
+}
+
+/// A member of the wanted type, checked before any conversion (a float converted to an integer
+/// out of its range would be undefined behaviour). \throws lmp::Error naming key and problem.
+template <class T>
+T get(const nlohmann::json& j, const char* key, const std::string& where) {
+  const auto it = j.find(key);
+  if (it == j.end()) throw Error(where + ": missing \"" + key + "\"");
+  const nlohmann::json& v = *it;
+  const auto wrong = [&] { return Error(where + ": \"" + key + "\" has the wrong type"); };
+  if constexpr (std::is_same_v<T, std::string>) {
+    if (!v.is_string()) throw wrong();
+    return v.get<std::string>();
+  } else if constexpr (std::is_floating_point_v<T>) {
+    if (!v.is_number()) throw wrong();
+    const T d = v.get<T>();
+    if (!std::isfinite(d)) throw Error(where + ": \"" + key + "\" is not finite");
+    return d;
+  } else if constexpr (std::is_integral_v<T>) {
+    if (!v.is_number_integer()) throw wrong();
+    const auto out_of_range = [&] { return Error(where + ": \"" + key + "\" is out of range"); };
+    if (v.is_number_unsigned()) {
+      const auto u = v.get<std::uint64_t>();
+      if (u > std::uint64_t(std::numeric_limits<T>::max())) throw out_of_range();
+      return T(u);
+    }
+    const auto i = v.get<std::int64_t>();
+    if (i < std::int64_t(std::numeric_limits<T>::min()) ||
+        (i > 0 && std::uint64_t(i) > std::uint64_t(std::numeric_limits<T>::max()))) {
+      throw out_of_range();
+    }
+    return T(i);
+  } else {  // a list of strings
+    if (!v.is_array()) throw wrong();
+    T list;
+    for (const auto& e : v) {
+      if (!e.is_string()) throw wrong();
+      list.push_back(e.get<std::string>());
+    }
+    return list;
+  }
+}
+
+inline TerrainRef terrain_from_json(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) throw Error(where + ": expected an object");
+  TerrainRef t;
+  t.generator = get<std::string>(j, "generator", where);
+  const auto split = get<std::string>(j, "split", where);
+  const auto s = std::find(split_names.begin(), split_names.end(), split);
+  if (s == split_names.end()) throw Error(where + ": unknown split \"" + split + "\"");
+  t.split = Split(s - split_names.begin());
+  const auto found = j.find("parameters");
+  if (found == j.end() || !found->is_object()) throw Error(where + ": missing \"parameters\"");
+  const auto& p = *found;
+  const std::string pw = where + ".parameters";
+  if (t.generator == "obstacles") {
+    t.obstacles = {.size = get<double>(p, "size", pw), .resolution = get<double>(p, "resolution", pw),
+                   .boxes = get<int>(p, "boxes", pw), .cylinders = get<int>(p, "cylinders", pw),
+                   .walls = get<int>(p, "walls", pw), .low_share = get<double>(p, "low_share", pw),
+                   .seed = get<std::uint64_t>(p, "seed", pw)};
+  } else if (t.generator == "family") {
+    t.family = {.family = terrain_family_from_string(get<std::string>(p, "family", pw)),
+                .size = get<double>(p, "size", pw), .cells = get<int>(p, "cells", pw),
+                .max_height = get<double>(p, "max_height", pw), .seed = get<std::uint64_t>(p, "seed", pw)};
+  } else {
+    throw Error(where + ": unknown generator \"" + t.generator + "\" (expected obstacles or family)");
+  }
+  return t;
+}
+}  // namespace detail
+
+inline nlohmann::json manifest_json(const Manifest& m) {
+  nlohmann::json terrains = nlohmann::json::array();
+  for (const auto& t : m.terrains) terrains.push_back(detail::terrain_json(t));
+  return {{"format", "lmp-motions"},
+          {"version", 1},
+          {"setup", m.setup},
+          {"seed", m.seed},
+          {"motions", m.motions},
+          {"motions_per_chunk", m.motions_per_chunk},
+          {"columns", columns},
+          {"motion", m.setup == "diffdrive" ? "v (m/s), omega (rad/s)" : "target x forward, y left (m, robot frame)"},
+          {"regression", m.setup == "diffdrive" ? "distance travelled (m)" : "duration (s), 0 on failure"},
+          {"failure_reasons", failure_names},
+          {"terrains", terrains}};
+}
+
+/// Parses dataset.json's text. \throws lmp::Error naming the file and the field.
+inline Manifest parse_manifest(std::string_view text, const std::string& name) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(name + ": not valid JSON (" + e.what() + ")");
+  }
+  if (!j.is_object()) throw Error(name + ": expected an object");
+  if (detail::get<std::string>(j, "format", name) != "lmp-motions") throw Error(name + ": not an lmp motion dataset");
+  if (detail::get<int>(j, "version", name) != 1) throw Error(name + ": unsupported version (this lmp reads version 1)");
+  Manifest m;
+  m.setup = detail::get<std::string>(j, "setup", name);
+  if (m.setup != "diffdrive" && m.setup != "rover") throw Error(name + ": \"setup\" must be diffdrive or rover");
+  m.seed = detail::get<std::uint64_t>(j, "seed", name);
+  m.motions = detail::get<std::size_t>(j, "motions", name);
+  m.motions_per_chunk = detail::get<std::size_t>(j, "motions_per_chunk", name);
+  if (m.motions_per_chunk == 0 || m.motions_per_chunk > 10'000'000) throw Error(name + ": motions_per_chunk out of range");
+  if (m.motions > std::size_t(1) << 40) throw Error(name + ": \"motions\" out of range");
+  if (detail::get<std::vector<std::string>>(j, "columns", name) != std::vector<std::string>(columns.begin(), columns.end())) {
+    throw Error(name + ": unexpected columns (this lmp reads terrain, x, y, theta, motion0, motion1, success, "
+                       "regression, failure)");
+  }
+  const auto it = j.find("terrains");
+  if (it == j.end() || !it->is_array() || it->empty()) throw Error(name + ": \"terrains\" must be a non-empty array");
+  for (std::size_t i = 0; i < it->size(); ++i) {
+    m.terrains.push_back(detail::terrain_from_json((*it)[i], name + ": terrains[" + std::to_string(i) + "]"));
+  }
+  return m;
+}
+
+/// A dataset directory: dataset.json and chunks/chunk-NNNNNN.npy (float32 [n, 9], the columns).
+class DatasetDirectory {
+ public:
+  explicit DatasetDirectory(std::filesystem::path root) : root_(std::move(root)) {}
+
+  [[nodiscard]] std::filesystem::path manifest_path() const { return root_ / "dataset.json"; }
+  [[nodiscard]] std::filesystem::path chunk_path(std::size_t c) const {
+    char name[32];
+    std::snprintf(name, sizeof name, "chunk-%06zu.npy", c);
+    return root_ / "chunks" / name;
+  }
+  [[nodiscard]] bool has_chunk(std::size_t c) const { return std::filesystem::exists(chunk_path(c)); }
+
+  [[nodiscard]] Manifest read_manifest() const {
+    const auto bytes = lmp::detail::read_file(manifest_path());
+    return parse_manifest({reinterpret_cast<const char*>(bytes.data()), bytes.size()}, manifest_path().string());
+  }
+
+  /// Writes the manifest, or checks that the one already there describes the same dataset (so
+  /// that a resumed or sharded collection cannot mix two datasets). \throws lmp::Error if not.
+  void create_or_check(const Manifest& m) const {
+    std::filesystem::create_directories(root_ / "chunks");
+    if (std::filesystem::exists(manifest_path())) {
+      if (manifest_json(read_manifest()) != manifest_json(m)) {
+        throw Error(root_.string() + " holds a different dataset (other setup, seed, sizes or terrains); "
+                                     "use another --out directory");
+      }
+      return;
+    }
+    lmp::detail::write_file_atomically(manifest_path(), manifest_json(m).dump(1) + "\n");
+  }
+
+  /// Writes chunk c atomically: a chunk file that exists is complete.
+  void write_chunk(std::size_t c, const std::vector<MotionRecord>& records) const {
+    std::vector<float> values;
+    values.reserve(records.size() * columns.size());
+    for (const auto& r : records) {
+      for (const double v : {double(r.terrain), r.x, r.y, r.theta, r.motion[0], r.motion[1], r.success ? 1.0 : 0.0,
+                             r.regression, double(int(r.failure))}) {
+        values.push_back(float(v));
+      }
+    }
+    const std::size_t shape[] = {records.size(), columns.size()};
+    write_npy(chunk_path(c), shape, values);
+  }
+
+  /// Reads chunk c and checks every value. \throws lmp::Error naming the file, row and column.
+  [[nodiscard]] std::vector<MotionRecord> read_chunk(const Manifest& m, std::size_t c) const {
+    const auto path = chunk_path(c);
+    const NpyArray a = read_npy(path);
+    if (a.shape.size() != 2 || a.shape[1] != columns.size() || a.shape[0] != m.chunk_size(c)) {
+      std::string shape;
+      for (const auto d : a.shape) shape += (shape.empty() ? "" : " x ") + std::to_string(d);
+      throw Error(path.string() + ": shape " + shape + ", expected " + std::to_string(m.chunk_size(c)) + " x " +
+                  std::to_string(columns.size()));
+    }
+    std::vector<MotionRecord> records(a.shape[0]);
+    for (std::size_t i = 0; i < records.size(); ++i) {
+      const float* row = a.data.data() + i * columns.size();
+      const auto bad = [&](std::size_t k, const char* why) {
+        return Error(path.string() + ": row " + std::to_string(i) + ", column " + columns[k] + ": " + why);
+      };
+      for (std::size_t k = 0; k < columns.size(); ++k) {
+        if (!std::isfinite(row[k])) throw bad(k, "not finite");
+      }
+      if (row[0] < 0 || row[0] >= float(m.terrains.size()) || row[0] != std::floor(row[0])) throw bad(0, "no such terrain");
+      if (row[6] != 0 && row[6] != 1) throw bad(6, "must be 0 or 1");
+      if (row[8] < 0 || row[8] >= float(failure_names.size()) || row[8] != std::floor(row[8])) throw bad(8, "no such reason");
+      records[i] = {std::uint32_t(row[0]), row[1], row[2], row[3], {row[4], row[5]}, row[6] == 1, row[7], Failure(int(row[8]))};
+    }
+    return records;
+  }
+
+ private:
+  std::filesystem::path root_;
+};
+
+/// Every motion of a dataset, with its manifest. \throws lmp::Error if a chunk is missing or bad.
+struct Dataset {
+  Manifest manifest;
+  std::vector<MotionRecord> motions;
+};
+
+inline Dataset read_dataset(const std::filesystem::path& root) {
+  const DatasetDirectory dir(root);
+  Dataset d{dir.read_manifest(), {}};
+  d.motions.reserve(d.manifest.motions);
+  for (std::size_t c = 0; c < d.manifest.chunks(); ++c) {
+    if (!dir.has_chunk(c)) {
+      throw Error(root.string() + ": chunk " + std::to_string(c) + " of " + std::to_string(d.manifest.chunks()) +
+                  " is missing (resume the collection with the same lmp collect command)");
+    }
+    const auto chunk = dir.read_chunk(d.manifest, c);
+    d.motions.insert(d.motions.end(), chunk.begin(), chunk.end());
+  }
+  return d;
+}
+
+}  // namespace lmp::data

@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+
+// lmp collect: labelled motions from simulation, in chunks that can be resumed and sharded.
+
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <lmp/data/dataset.hpp>
+#include <lmp/sim/diffdrive.hpp>
+
+#include "commands.hpp"
+#include "progress.hpp"
+
+namespace lmp::cli {
+namespace {
+
+// The motions of chunk c of a differential-drive dataset: one run of the paper's controller on
+// the chunk's terrain, from the chunk's own seed.
+std::vector<data::MotionRecord> diffdrive_chunk(const Heightmap& map, const data::Manifest& m, std::size_t c) {
+  const sim::DiffDriveSimulator simulator(map);
+  Rng rng(m.chunk_seed(c));
+  const auto log = sim::collect_segments(simulator, {.segments = m.chunk_size(c)}, rng);
+  std::vector<data::MotionRecord> records;
+  records.reserve(log.size());
+  for (const auto& s : log) {
+    records.push_back({std::uint32_t(m.chunk_terrain(c)), s.start.x, s.start.y, s.start.theta, {s.control.v, s.control.omega},
+                       s.success, s.distance, s.success ? data::Failure::none : data::Failure::contact});
+  }
+  return records;
+}
+
+// "i/n" for --shard.
+std::pair<std::size_t, std::size_t> shard_of(const Command& c) {
+  const std::string text = c.text("shard");
+  const auto slash = text.find('/');
+  std::size_t i = 0, n = 0;
+  const auto parse = [&](std::string_view s, std::size_t& v) {
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    return ec == std::errc() && end == s.data() + s.size() && !s.empty();
+  };
+  if (slash == std::string::npos || !parse(std::string_view(text).substr(0, slash), i) ||
+      !parse(std::string_view(text).substr(slash + 1), n) || n == 0 || i >= n) {
+    c.fail("--shard needs i/n with 0 <= i < n, got '" + text + "'");
+  }
+  return {i, n};
+}
+
+}  // namespace
+
+Command collect_command() {
+  Command c("collect", "Collects labelled local motions in simulation on generated terrains, in chunks:\n"
+                       "an interrupted run resumes where it stopped, and shards (--shard i/n, e.g. one\n"
+                       "per machine, all writing into the same --out) split the chunks between them.\n"
+                       "The same seed gives the same dataset for any thread count or sharding.\n"
+                       "  diffdrive: the kinematic differential drive with an arm, on random obstacle maps");
+  c.required("setup", "diffdrive|rover", "robot and simulator")
+      .required("terrains", "N", "terrains (split by terrain: 1/4 evaluation, 1/6 validation, the rest train)")
+      .required("motions", "M", "motions in the whole dataset")
+      .option("seed", "S", "random seed of terrains and motions", "0")
+      .option("threads", "T", "worker threads", "1")
+      .option("shard", "i/n", "collect only the chunks c with c mod n = i", "0/1")
+      .option("chunk", "K", "motions per chunk file", "1000")
+      .required("out", "DIR", "dataset directory (dataset.json, chunks/)");
+  return c;
+}
+
+int run_collect(const Command& c) {
+  const std::string setup = c.text("setup");
+  if (setup == "rover") c.fail("the rover's MuJoCo simulator is not part of this build yet: use --setup diffdrive");
+  if (setup != "diffdrive") c.fail("--setup must be diffdrive or rover, got '" + setup + "'");
+  const auto count = [&](const char* name, std::int64_t max) {
+    const auto v = c.integer(name);
+    if (v <= 0 || v > max) c.fail(std::string("--") + name + " must be in [1, " + std::to_string(max) + "], got " + c.text(name));
+    return std::size_t(v);
+  };
+  data::Manifest m;
+  m.setup = setup;
+  m.seed = c.seed("seed");
+  m.motions = count("motions", std::int64_t(1) << 34);
+  m.motions_per_chunk = count("chunk", 1'000'000);
+  const std::size_t threads = count("threads", 256);
+  const auto splits = data::split_terrains(count("terrains", 100'000));
+  for (std::size_t t = 0; t < splits.size(); ++t) {
+    data::TerrainRef ref{.generator = "obstacles", .split = splits[t]};
+    ref.obstacles.seed = m.seed * 1'000'003 + t;
+    m.terrains.push_back(ref);
+  }
+  const auto [shard, shards] = shard_of(c);
+  const data::DatasetDirectory dir(c.text("out"));
+  dir.create_or_check(m);
+
+  std::vector<std::size_t> todo;
+  std::size_t done_motions = 0, mine = 0;
+  for (std::size_t k = 0; k < m.chunks(); ++k) {
+    if (k % shards != shard) continue;
+    mine += m.chunk_size(k);
+    if (dir.has_chunk(k)) {
+      done_motions += m.chunk_size(k);
+    } else {
+      todo.push_back(k);
+    }
+  }
+  std::cout << "collecting " << m.motions << " " << setup << " motions on " << m.terrains.size() << " terrains into "
+            << c.text("out") << ": " << m.chunks() << " chunks, shard " << shard << "/" << shards << " holds " << mine
+            << " motions, " << done_motions << " already there\n";
+  ProgressBar progress("motions", mine, done_motions);
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  std::vector<std::thread> workers;
+  for (std::size_t w = 0; w < std::min(threads, std::max<std::size_t>(todo.size(), 1)); ++w) {
+    workers.emplace_back([&, w] {
+      try {
+        std::map<std::size_t, std::unique_ptr<Heightmap>> maps;  // this worker's terrains
+        for (std::size_t i = w; i < todo.size(); i += threads) {  // static assignment
+          const std::size_t k = todo[i];
+          auto& map = maps[m.chunk_terrain(k)];
+          if (!map) map = std::make_unique<Heightmap>(m.terrains[m.chunk_terrain(k)].make());
+          dir.write_chunk(k, diffdrive_chunk(*map, m, k));
+          progress.add(m.chunk_size(k));
+          const std::lock_guard lock(failure_mutex);
+          if (failure) return;
+        }
+      } catch (...) {
+        const std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    });
+  }
+  for (auto& t : workers) t.join();
+  progress.finish();
+  if (failure) std::rethrow_exception(failure);
+  std::cout << "wrote " << todo.size() << " chunks to " << c.text("out") << "\n";
+  return 0;
+}
+
+}  // namespace lmp::cli
