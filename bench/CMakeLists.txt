@@ -14,6 +14,7 @@ endfunction()
 lmp_add_benchmark(bench_terrain)
 lmp_add_benchmark(bench_nn)
 lmp_add_benchmark(bench_planners)
+lmp_add_benchmark(bench_sim)
 
 # OMPL as the baseline of bench_planners, built only when found (Debian: libompl-dev).
 find_package(ompl QUIET)

@@ -3,6 +3,8 @@
 
 // lmp collect: labelled motions from simulation, in chunks that can be resumed and sharded.
 
+#include <array>
+#include <cstdio>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -32,6 +34,21 @@ std::vector<data::MotionRecord> diffdrive_chunk(const Heightmap& map, const data
                        s.success, s.distance, s.success ? data::Failure::none : data::Failure::contact});
   }
   return records;
+}
+
+// Motions and success rate per split, once the dataset is complete.
+void print_summary(const data::Dataset& d) {
+  std::array<std::size_t, 3> motions{}, successes{}, terrains{};
+  for (const auto& t : d.manifest.terrains) ++terrains[std::size_t(t.split)];
+  for (const auto& r : d.motions) {
+    const auto s = std::size_t(d.manifest.terrains[r.terrain].split);
+    ++motions[s];
+    successes[s] += r.success;
+  }
+  for (std::size_t s = 0; s < 3; ++s) {
+    std::printf("  %-10s %2zu terrains %8zu motions, %5.1f%% successful\n", data::split_names[s], terrains[s], motions[s],
+                motions[s] ? 100.0 * double(successes[s]) / double(motions[s]) : 0.0);
+  }
 }
 
 // "i/n" for --shard.
@@ -135,6 +152,9 @@ int run_collect(const Command& c) {
   progress.finish();
   if (failure) std::rethrow_exception(failure);
   std::cout << "wrote " << todo.size() << " chunks to " << c.text("out") << "\n";
+  bool complete = true;
+  for (std::size_t k = 0; k < m.chunks(); ++k) complete = complete && dir.has_chunk(k);
+  if (complete) print_summary(data::read_dataset(c.text("out")));
   return 0;
 }
 
