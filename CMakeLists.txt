@@ -16,6 +16,7 @@ option(LMP_INSTALL          "Generate lmp's install rules"       ${PROJECT_IS_TO
 option(LMP_ENABLE_ASSERTIONS "Turn on LMP_ASSERT (internal invariants)" OFF)
 option(LMP_WERROR           "Treat warnings in lmp's own targets as errors" OFF)
 option(LMP_FUZZ            "Build the libFuzzer harnesses (clang; see scripts/fuzz)" OFF)
+option(LMP_NATIVE          "Build lmp's own programs for this machine's CPU (-march=native, no FP contraction)" OFF)
 set(LMP_SANITIZE "" CACHE STRING "Sanitizers for lmp's own targets, e.g. address,undefined")
 
 include(cmake/lmp_dependencies.cmake)
@@ -37,6 +38,11 @@ add_library(lmp_warnings INTERFACE)
 target_compile_options(lmp_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow>
   $<$<AND:$<BOOL:${LMP_WERROR}>,$<CXX_COMPILER_ID:GNU,Clang>>:-Werror>)
+if(LMP_NATIVE)
+  # No contraction of a * b + c into FMAs: results stay those of the portable build (datasets
+  # keep their checksums); the networks' kernels use FMA instructions explicitly anyway.
+  target_compile_options(lmp_warnings INTERFACE -march=native -ffp-contract=off)
+endif()
 if(LMP_SANITIZE)
   target_compile_options(lmp_warnings INTERFACE -fsanitize=${LMP_SANITIZE}
                          -fno-sanitize-recover=all -fno-omit-frame-pointer)

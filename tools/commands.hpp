@@ -14,6 +14,12 @@ int run_plan(const Command& c);
 Command collect_command();
 int run_collect(const Command& c);
 
+Command train_command();
+int run_train(const Command& c);
+
+Command eval_command();
+int run_eval(const Command& c);
+
 Command weights_command();
 int run_weights(const Command& c);
 

@@ -169,6 +169,7 @@ const std::vector<Entry>& commands() {
   static const std::vector<Entry> list = {
       {terrain_command, run_terrain}, {picture_command, run_picture},      {predict_command, run_predict},
       {lmp::cli::collect_command, lmp::cli::run_collect}, {lmp::cli::plan_command, lmp::cli::run_plan},
+      {lmp::cli::train_command, lmp::cli::run_train},     {lmp::cli::eval_command, lmp::cli::run_eval},
       {lmp::cli::weights_command, lmp::cli::run_weights}};
   return list;
 }

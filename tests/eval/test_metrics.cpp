@@ -43,3 +43,30 @@ TEST_CASE("roc_auc: perfect, reversed and invalid inputs") {
   const std::vector<double> with_nan{0.1, NAN, 0.3, 0.4};
   CHECK_THROWS_AS(lmp::roc_auc(with_nan, good), lmp::Error);
 }
+
+TEST_CASE("calibration: bins, observed rates and the expected calibration error on a hand-made example") {
+  // Scores 0.1 (x4, one positive), 0.9 (x4, three positive) and 1.0 (x2, both positive).
+  const std::vector<double> scores{0.1, 0.1, 0.1, 0.1, 0.9, 0.9, 0.9, 0.9, 1.0, 1.0};
+  const std::vector<bool> labels{true, false, false, false, true, true, true, false, true, true};
+  const auto table = lmp::calibration(scores, labels, 10);
+  REQUIRE(table.size() == 10);
+  CHECK(table[1].count == 4);
+  CHECK(table[1].observed == doctest::Approx(0.25));
+  CHECK(table[9].count == 6);  // 0.9 and 1.0 share the last bin
+  CHECK(table[9].mean_predicted == doctest::Approx((4 * 0.9 + 2 * 1.0) / 6));
+  CHECK(table[9].observed == doctest::Approx(5.0 / 6));
+  // ECE = (4 |0.25 - 0.1| + 6 |5/6 - 0.9333|) / 10
+  CHECK(lmp::expected_calibration_error(table) == doctest::Approx((4 * 0.15 + 6 * (0.9333333333 - 5.0 / 6)) / 10));
+  CHECK_THROWS_AS((void)lmp::calibration(std::vector<double>{1.5}, std::vector<bool>{true}), lmp::Error);
+}
+
+TEST_CASE("precision and recall at a threshold, counted by hand") {
+  const std::vector<double> scores{0.99, 0.99, 0.97, 0.5, 0.1};
+  const std::vector<bool> labels{true, false, true, true, false};
+  const auto r = lmp::precision_recall(scores, labels, 0.98);
+  CHECK(r.true_positives == 1);
+  CHECK(r.false_positives == 1);
+  CHECK(r.false_negatives == 2);
+  CHECK(r.precision == doctest::Approx(0.5));
+  CHECK(r.recall == doctest::Approx(1.0 / 3));
+}

@@ -177,6 +177,27 @@ expect_error "collect: two terrains" "at least 3 terrains" "$lmp" collect --setu
 expect_error "collect: bad shard" "--shard needs i/n" collect --shard 2/2 --out "$dir/ds4"
 expect_error "collect: malformed shard" "--shard needs i/n" collect --shard x --out "$dir/ds4"
 expect_error "collect: rover not built" "not part of this build" "$lmp" collect --setup rover --terrains 3 --motions 10 --out "$dir/ds4"
+# --- lmp train, lmp eval -------------------------------------------------------------------
+train() { "$lmp" train --data "$dir/ds1" --epochs 2 --batch 32 --seed 3 "$@"; }
+expect_success "train" train --out "$dir/m1.safetensors"
+grep -q "epoch 2: train loss" "$dir/out" && ok || bad "train reports every epoch"
+expect_success "train again" train --out "$dir/m2.safetensors"
+cmp -s "$dir/m1.safetensors" "$dir/m2.safetensors" && ok || bad "train: the same seed gives the same weights"
+expect_success "eval" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --out "$dir/report.json"
+"$lmp_python" - "$dir/report.json" <<'PY' && ok || bad "the eval report holds AUC, calibration, precision and recall"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert 0 <= r["auc"] <= 1 and 0 <= r["ece"] <= 1 and len(r["calibration"]) == 20
+assert sum(b["count"] for b in r["calibration"]) == r["motions"] == 500
+assert r["split"] == "evaluation" and r["tau"] == 0.98
+PY
+expect_error "train: wrong setup" "does not match the dataset" train --setup rover --out "$dir/m3.safetensors"
+expect_error "train: zero epochs" "--epochs must be in" train --epochs 0 --out "$dir/m3.safetensors"
+expect_error "train: negative learning rate" "--lr' must be positive" train --lr -1 --out "$dir/m3.safetensors"
+expect_error "train: no dataset" "nowhere/dataset.json: cannot open" "$lmp" train --data "$dir/nowhere" --out "$dir/m3.safetensors"
+expect_error "eval: wrong network" "RoverNet" "$lmp" eval --weights "$dir/rover.safetensors" --data "$dir/ds1" --out "$dir/r.json"
+expect_error "eval: unknown split" "--split must be" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --split test --out "$dir/r.json"
+expect_error "eval: tau 1" "--tau must lie in (0, 1)" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --tau 1 --out "$dir/r.json"
 cmp -s "$dir/p2.png" "$dir/keep.png" && ok || bad "a failed command left the existing output untouched"
 ls "$dir" | grep -q '\.tmp-' && bad "a temporary file was left behind" || ok
 

@@ -46,4 +46,64 @@ double roc_auc(const Scores& scores, const Labels& labels) {
   return (positive_rank_sum - np * (np + 1) / 2) / (np * nn);
 }
 
+/// One bin of a calibration table: predictions in [lower, upper).
+struct CalibrationBin {
+  double lower = 0, upper = 0;
+  std::size_t count = 0;
+  double mean_predicted = 0;  ///< mean score in the bin
+  double observed = 0;        ///< share of positive labels in the bin
+};
+
+/// Calibration in `bins` equal-width bins of the predicted probability (the last bin includes 1).
+/// \throws lmp::Error for mismatched lengths, a score outside [0, 1] or zero bins.
+template <class Scores, class Labels>
+std::vector<CalibrationBin> calibration(const Scores& scores, const Labels& labels, std::size_t bins = 20) {
+  if (std::size(scores) != std::size(labels)) throw Error("calibration: scores and labels differ in length");
+  if (bins == 0) throw Error("calibration: needs at least one bin");
+  std::vector<CalibrationBin> table(bins);
+  for (std::size_t b = 0; b < bins; ++b) table[b].lower = double(b) / double(bins), table[b].upper = double(b + 1) / double(bins);
+  for (std::size_t i = 0; i < std::size(scores); ++i) {
+    const double p = scores[i];
+    if (!(p >= 0 && p <= 1)) throw Error("calibration: a score lies outside [0, 1]");
+    auto& bin = table[std::min(bins - 1, std::size_t(p * double(bins)))];
+    ++bin.count;
+    bin.mean_predicted += p;
+    bin.observed += labels[i] ? 1.0 : 0.0;
+  }
+  for (auto& bin : table) {
+    if (bin.count) bin.mean_predicted /= double(bin.count), bin.observed /= double(bin.count);
+  }
+  return table;
+}
+
+/// The expected calibration error: the count-weighted mean of |observed - mean predicted|.
+inline double expected_calibration_error(const std::vector<CalibrationBin>& table) {
+  double sum = 0;
+  std::size_t total = 0;
+  for (const auto& bin : table) sum += double(bin.count) * std::abs(bin.observed - bin.mean_predicted), total += bin.count;
+  return total ? sum / double(total) : 0.0;
+}
+
+/// Precision and recall of "score > tau" as the prediction of a positive label.
+struct PrecisionRecall {
+  double precision = 0, recall = 0;
+  std::size_t true_positives = 0, false_positives = 0, false_negatives = 0;
+};
+
+template <class Scores, class Labels>
+PrecisionRecall precision_recall(const Scores& scores, const Labels& labels, double tau) {
+  if (std::size(scores) != std::size(labels)) throw Error("precision_recall: scores and labels differ in length");
+  PrecisionRecall r;
+  for (std::size_t i = 0; i < std::size(scores); ++i) {
+    const bool predicted = scores[i] > tau, actual = labels[i];
+    r.true_positives += predicted && actual;
+    r.false_positives += predicted && !actual;
+    r.false_negatives += !predicted && actual;
+  }
+  const auto tp = double(r.true_positives);
+  r.precision = r.true_positives + r.false_positives ? tp / double(r.true_positives + r.false_positives) : 1.0;
+  r.recall = r.true_positives + r.false_negatives ? tp / double(r.true_positives + r.false_negatives) : 1.0;
+  return r;
+}
+
 }  // namespace lmp

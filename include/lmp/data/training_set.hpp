@@ -1,0 +1,181 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <numeric>
+#include <vector>
+
+#include <lmp/data/dataset.hpp>
+#include <lmp/eval/metrics.hpp>
+#include <lmp/model/setups.hpp>
+#include <lmp/nn/initialise.hpp>
+#include <lmp/nn/training.hpp>
+#include <lmp/random.hpp>
+#include <lmp/terrain/patch.hpp>
+
+namespace lmp::data {
+
+/// How a setup turns a dataset record into its network's inputs: the same encodings as the
+/// setup's CnnModel, so that a trained network plans with what it learned.
+template <class Setup>
+struct SetupInputs;
+
+template <>
+struct SetupInputs<DiffDriveSetup> {
+  static DiffDriveSetup::Net::Motion motion(const MotionRecord& r) {
+    return UnicycleControls{}.encode({}, Twist{r.motion[0], r.motion[1]}).cast<float>();
+  }
+  static bool has_regression(const MotionRecord&) { return true; }  // distance, also up to a contact
+};
+
+template <>
+struct SetupInputs<RoverSetup> {
+  static RoverSetup::Net::Motion motion(const MotionRecord& r) { return {float(r.motion[0]), float(r.motion[1])}; }
+  static bool has_regression(const MotionRecord& r) { return r.success; }  // failures have no duration
+};
+
+/// The motions of a dataset with their terrains, for a setup: cuts each record's patch from
+/// its terrain on demand (datasets hold no patches).
+template <class Setup>
+class TrainingSet {
+ public:
+  using Net = typename Setup::Net;
+  static constexpr int patch_size = Net::patch_size;
+
+  /// \throws lmp::Error if the dataset was collected for another setup.
+  explicit TrainingSet(const Dataset& dataset) : dataset_(dataset) {
+    const std::string want = std::is_same_v<Setup, RoverSetup> ? "rover" : "diffdrive";
+    if (dataset.manifest.setup != want) {
+      throw Error("training: the dataset holds " + dataset.manifest.setup + " motions, not " + want + " ones");
+    }
+    for (const auto& t : dataset.manifest.terrains) terrains_.push_back(t.make());
+  }
+
+  [[nodiscard]] const Dataset& dataset() const { return dataset_; }
+
+  /// The numbers of the records on terrains of the given split.
+  [[nodiscard]] std::vector<std::size_t> split(Split which) const {
+    std::vector<std::size_t> out;
+    for (std::size_t i = 0; i < dataset_.motions.size(); ++i) {
+      if (dataset_.manifest.terrains[dataset_.motions[i].terrain].split == which) out.push_back(i);
+    }
+    return out;
+  }
+
+  /// Training samples for records `ids`, their patches cut into `patches` (resized to fit).
+  void samples(std::span<const std::size_t> ids, std::vector<float>& patches,
+               std::vector<nn::TrainingSample<Net>>& out) const {
+    patches.resize(ids.size() * Net::patch_values);
+    out.clear();
+    Patch<patch_size> patch;
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      const MotionRecord& r = dataset_.motions[ids[k]];
+      extract_patch<patch_size>(terrains_[r.terrain], {r.x, r.y}, r.theta, Setup::geometry, patch);
+      std::copy(patch.data(), patch.data() + Net::patch_values, patches.begin() + std::ptrdiff_t(k * Net::patch_values));
+      out.push_back({patches.data() + k * Net::patch_values, SetupInputs<Setup>::motion(r), r.success,
+                     SetupInputs<Setup>::has_regression(r), float(r.regression)});
+    }
+  }
+
+ private:
+  const Dataset& dataset_;
+  std::vector<Heightmap> terrains_;
+};
+
+/// Knobs of fit().
+struct FitOptions {
+  int epochs = 30;
+  std::size_t batch = 64;
+  double learning_rate = 1e-3;  ///< Adam (the paper's)
+  std::uint64_t seed = 0;
+  int threads = 1;
+  int patience = 4;  ///< epochs without a better validation loss before stopping early
+};
+
+/// What one epoch did.
+struct EpochReport {
+  int epoch = 0;
+  double train_loss = 0;
+  double validation_loss = 0;
+  double validation_auc = 0;
+  double seconds = 0;
+};
+
+/// The network's loss and success scores on records `ids`, in blocks (no dropout, no change).
+template <class Setup>
+std::pair<double, std::vector<double>> score(typename Setup::Net& net, const TrainingSet<Setup>& set,
+                                             std::span<const std::size_t> ids, int threads) {
+  nn::Trainer<typename Setup::Net> evaluator(net, {}, threads);
+  std::vector<float> patches;
+  std::vector<nn::TrainingSample<typename Setup::Net>> samples;
+  typename Setup::Net::Workspace ws;
+  std::vector<double> scores;
+  double loss = 0;
+  constexpr std::size_t block = 1024;
+  for (std::size_t start = 0; start < ids.size(); start += block) {
+    const auto part = ids.subspan(start, std::min(block, ids.size() - start));
+    set.samples(part, patches, samples);
+    loss += evaluator.evaluate(samples).total() * double(part.size());
+    for (const auto& s : samples) scores.push_back(double(net.evaluate(s.patch, s.motion, ws).success));
+  }
+  return {ids.empty() ? 0.0 : loss / double(ids.size()), scores};
+}
+
+/// Trains `net` from He initialisation on the training terrains with Adam, shuffling every
+/// epoch, and keeps the parameters of the epoch with the lowest validation loss (early stopping
+/// after `patience` epochs without improvement). Deterministic for a seed and thread count.
+/// `on_batch(done, total)` and `on_epoch(report)` report progress.
+template <class Setup>
+std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>& set, const FitOptions& o,
+                             const std::function<void(std::size_t, std::size_t)>& on_batch,
+                             const std::function<void(const EpochReport&)>& on_epoch) {
+  if (o.epochs < 1 || o.batch < 1 || !(o.learning_rate > 0) || o.threads < 1 || o.patience < 1) {
+    throw Error("training: epochs, batch, learning rate, threads and patience must be positive");
+  }
+  auto train = set.split(Split::train);
+  const auto validation = set.split(Split::validation);
+  if (train.empty() || validation.empty()) throw Error("training: the dataset needs train and validation terrains");
+  nn::initialise(net, o.seed);
+  nn::Trainer<typename Setup::Net> trainer(net, {.learning_rate = o.learning_rate}, o.threads, o.seed);
+  Rng rng(o.seed ^ 0x5eed);
+  std::vector<float> patches;
+  std::vector<nn::TrainingSample<typename Setup::Net>> batch;
+  std::vector<EpochReport> reports;
+  std::vector<float> best(net.parameters().begin(), net.parameters().end());
+  double best_loss = std::numeric_limits<double>::infinity();
+  int since_best = 0;
+  for (int epoch = 1; epoch <= o.epochs && since_best < o.patience; ++epoch) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::size_t i = train.size(); i > 1; --i) std::swap(train[i - 1], train[uniform_index(rng, i)]);  // Fisher-Yates
+    double loss = 0;
+    for (std::size_t start = 0; start < train.size(); start += o.batch) {
+      const auto ids = std::span<const std::size_t>(train).subspan(start, std::min(o.batch, train.size() - start));
+      set.samples(ids, patches, batch);
+      loss += trainer.step(batch).total() * double(ids.size());
+      if (on_batch) on_batch(start + ids.size(), train.size());
+    }
+    const auto [validation_loss, scores] = score<Setup>(net, set, validation, o.threads);
+    std::vector<bool> labels;
+    for (const std::size_t i : validation) labels.push_back(set.dataset().motions[i].success);
+    const EpochReport r{epoch, loss / double(train.size()), validation_loss, roc_auc(scores, labels),
+                        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+    reports.push_back(r);
+    if (on_epoch) on_epoch(r);
+    if (r.validation_loss < best_loss) {
+      best_loss = r.validation_loss;
+      std::copy(net.parameters().begin(), net.parameters().end(), best.begin());
+      since_best = 0;
+    } else {
+      ++since_best;
+    }
+  }
+  std::copy(best.begin(), best.end(), net.parameters().begin());
+  return reports;
+}
+
+}  // namespace lmp::data

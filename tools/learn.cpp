@@ -1,0 +1,196 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+
+// lmp train and lmp eval: a setup's network from a dataset, and its figures on a split.
+
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+
+#include <lmp/data/training_set.hpp>
+#include <lmp/eval/metrics.hpp>
+#include <lmp/io/plan_json.hpp>
+#include <lmp/nn/weights.hpp>
+#include <lmp/version.hpp>
+
+#include "commands.hpp"
+#include "progress.hpp"
+
+namespace lmp::cli {
+namespace {
+
+std::string fixed(double v, int digits = 4) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+void check_setup(const Command& c, const data::Dataset& d) {
+  if (c.is_set("setup") && c.text("setup") != d.manifest.setup) {
+    c.fail("--setup " + c.text("setup") + " does not match the dataset, which holds " + d.manifest.setup + " motions");
+  }
+}
+
+template <class Setup>
+int train_with(const Command& c, const data::Dataset& d) {
+  const data::TrainingSet<Setup> set(d);
+  data::FitOptions o;
+  const auto positive_int = [&](const char* name) {
+    const auto v = c.integer(name);
+    if (v < 1 || v > 1'000'000) c.fail(std::string("--") + name + " must be in [1, 1000000], got " + c.text(name));
+    return int(v);
+  };
+  o.epochs = positive_int("epochs");
+  o.batch = std::size_t(positive_int("batch"));
+  o.learning_rate = c.positive("lr");
+  o.seed = c.seed("seed");
+  o.threads = positive_int("threads");
+  o.patience = positive_int("patience");
+  auto net = std::make_unique<typename Setup::Net>();
+  std::cout << "training " << Setup::Net::Arch::name << " (" << Setup::Net::parameter_count << " parameters) on "
+            << set.split(data::Split::train).size() << " motions, validating on " << set.split(data::Split::validation).size()
+            << "\n";
+  std::unique_ptr<ProgressBar> bar;
+  int epoch = 0;
+  std::size_t previous = 0;
+  const auto reports = data::fit<Setup>(
+      *net, set, o,
+      [&](std::size_t done, std::size_t total) {
+        if (!bar) bar = std::make_unique<ProgressBar>("epoch " + std::to_string(epoch + 1), total), previous = 0;
+        bar->add(done - previous);
+        previous = done;
+      },
+      [&](const data::EpochReport& r) {
+        if (bar) bar->finish(), bar.reset();
+        epoch = r.epoch;
+        std::cout << "epoch " << r.epoch << ": train loss " << fixed(r.train_loss) << ", validation loss "
+                  << fixed(r.validation_loss) << ", validation AUC " << fixed(r.validation_auc) << " ("
+                  << fixed(r.seconds, 1) << " s)" << std::endl;  // flushed: logs show progress
+      });
+  const auto best = std::min_element(reports.begin(), reports.end(), [](const auto& a, const auto& b) {
+    return a.validation_loss < b.validation_loss;
+  });
+  std::map<std::string, std::string> meta{{"dataset", c.text("data")},
+                                          {"setup", d.manifest.setup},
+                                          {"epochs", std::to_string(reports.size())},
+                                          {"best_epoch", std::to_string(best->epoch)},
+                                          {"validation_loss", fixed(best->validation_loss, 6)},
+                                          {"validation_auc", fixed(best->validation_auc, 6)},
+                                          {"seed", std::to_string(o.seed)},
+                                          {"threads", std::to_string(o.threads)},
+                                          {"lmp_version", std::string(version_string)}};
+  nn::save_weights(*net, c.text("out"), meta);
+  std::cout << "wrote " << c.text("out") << ": epoch " << best->epoch << " of " << reports.size()
+            << ", validation AUC " << fixed(best->validation_auc) << "\n";
+  return 0;
+}
+
+template <class Setup>
+int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& weights) {
+  auto net = std::make_unique<typename Setup::Net>();
+  nn::load_weights(*net, weights, c.text("weights"));
+  const data::TrainingSet<Setup> set(d);
+  const std::string split_name = c.text("split");
+  const auto found = std::find(data::split_names.begin(), data::split_names.end(), split_name);
+  if (found == data::split_names.end()) c.fail("--split must be train, validation or evaluation, got '" + split_name + "'");
+  const auto ids = set.split(data::Split(found - data::split_names.begin()));
+  if (ids.empty()) c.fail("the dataset has no " + split_name + " terrains");
+  const double tau = c.is_set("tau") ? c.real("tau") : Setup::tau;
+  if (!(tau > 0 && tau < 1)) c.fail("--tau must lie in (0, 1), got " + c.text("tau"));
+  const auto [loss, scores] = data::score<Setup>(*net, set, ids, 1);
+  std::vector<bool> labels;
+  double abs_error = 0;
+  std::size_t labelled = 0;
+  // Regression: predictions again (score() keeps only the success probability).
+  std::vector<float> patches;
+  std::vector<nn::TrainingSample<typename Setup::Net>> samples;
+  typename Setup::Net::Workspace ws;
+  for (std::size_t start = 0; start < ids.size(); start += 1024) {
+    const auto part = std::span<const std::size_t>(ids).subspan(start, std::min<std::size_t>(1024, ids.size() - start));
+    set.samples(part, patches, samples);
+    for (const auto& s : samples) {
+      labels.push_back(s.success);
+      if (!s.has_regression) continue;
+      abs_error += std::abs(double(net->evaluate(s.patch, s.motion, ws).regression) - double(s.regression));
+      ++labelled;
+    }
+  }
+  const auto table = calibration(scores, labels, 20);
+  const auto pr = precision_recall(scores, labels, tau);
+  nlohmann::json bins = nlohmann::json::array();
+  for (const auto& b : table) {
+    bins.push_back({{"lower", b.lower}, {"upper", b.upper}, {"count", b.count}, {"mean_predicted", b.mean_predicted},
+                    {"observed", b.observed}});
+  }
+  const double auc = roc_auc(scores, labels);
+  const double ece = expected_calibration_error(table);
+  std::size_t positives = 0;
+  for (const bool l : labels) positives += l;
+  const nlohmann::json report{{"weights", c.text("weights")},
+                              {"data", c.text("data")},
+                              {"split", split_name},
+                              {"setup", d.manifest.setup},
+                              {"motions", ids.size()},
+                              {"success_rate", double(positives) / double(ids.size())},
+                              {"loss", loss},
+                              {"auc", auc},
+                              {"ece", ece},
+                              {"calibration", bins},
+                              {"tau", tau},
+                              {"precision", pr.precision},
+                              {"recall", pr.recall},
+                              {"regression_mae", labelled ? abs_error / double(labelled) : 0.0},
+                              {"regression_labelled", labelled}};
+  write_json(c.text("out"), report);
+  std::cout << split_name << ": " << ids.size() << " motions (" << fixed(100.0 * double(positives) / double(ids.size()), 1)
+            << "% successful): AUC " << fixed(auc) << ", ECE " << fixed(ece) << ", precision " << fixed(100 * pr.precision, 2)
+            << "% and recall " << fixed(100 * pr.recall, 2) << "% at tau " << tau << ", regression MAE "
+            << fixed(labelled ? abs_error / double(labelled) : 0.0, 5) << "\nwrote " << c.text("out") << "\n";
+  return 0;
+}
+
+}  // namespace
+
+Command train_command() {
+  Command c("train", "Trains a setup's network on a dataset (patches cut from its terrains on the fly,\n"
+                     "split by terrain as the dataset says), with early stopping on the validation\n"
+                     "loss; writes the best epoch's weights with metadata. Deterministic for a seed and\n"
+                     "thread count.");
+  c.required("data", "DIR", "dataset directory (lmp collect)")
+      .option("setup", "rover|diffdrive", "must match the dataset (default: the dataset's)")
+      .required("out", "MODEL.safetensors", "weights to write")
+      .option("epochs", "N", "most epochs", "30")
+      .option("batch", "B", "mini-batch size", "64")
+      .option("lr", "LR", "Adam learning rate", "0.001")
+      .option("patience", "P", "epochs without a better validation loss before stopping", "4")
+      .option("seed", "S", "random seed (initialisation, shuffling, dropout)", "0")
+      .option("threads", "T", "worker threads", "1");
+  return c;
+}
+
+int run_train(const Command& c) {
+  const data::Dataset d = data::read_dataset(c.text("data"));
+  check_setup(c, d);
+  return d.manifest.setup == "rover" ? train_with<RoverSetup>(c, d) : train_with<DiffDriveSetup>(c, d);
+}
+
+Command eval_command() {
+  Command c("eval", "Evaluates a network on a split of a dataset: ROC AUC, calibration in 20 bins and\n"
+                    "the expected calibration error, precision and recall at tau, regression error.");
+  c.required("weights", "MODEL.safetensors", "network weights")
+      .required("data", "DIR", "dataset directory")
+      .option("split", "train|validation|evaluation", "which terrains", "evaluation")
+      .option("tau", "T", "threshold for precision and recall (default: 0.98 diffdrive, 0.5 rover)")
+      .required("out", "REPORT.json", "report to write");
+  return c;
+}
+
+int run_eval(const Command& c) {
+  const data::Dataset d = data::read_dataset(c.text("data"));
+  const nn::Safetensors weights = nn::read_safetensors(c.text("weights"));
+  return d.manifest.setup == "rover" ? eval_with<RoverSetup>(c, d, weights) : eval_with<DiffDriveSetup>(c, d, weights);
+}
+
+}  // namespace lmp::cli
