@@ -15,6 +15,7 @@
 #include <lmp/nn/architectures.hpp>
 #include <lmp/nn/weights.hpp>
 #include <lmp/terrain/heightmap_io.hpp>
+#include <lmp/terrain/obstacle_maps.hpp>
 #include <lmp/terrain/terrain_families.hpp>
 #include <lmp/version.hpp>
 #include <lmp/viz/hillshade.hpp>
@@ -29,7 +30,7 @@ using lmp::cli::Command;
 std::string family_list() {
   std::string s;
   for (const auto& [family, name] : lmp::terrain_family_names) s += (s.empty() ? "" : "|") + std::string(name);
-  return s;
+  return s + "|obstacles|door";
 }
 
 std::string describe(const lmp::Heightmap& map) {
@@ -42,14 +43,15 @@ std::string describe(const lmp::Heightmap& map) {
 }
 
 Command terrain_command() {
-  Command c("terrain", "Generates a procedural terrain (Chavez-Garcia et al. 2018 families) and writes\n"
+  Command c("terrain", "Generates a procedural terrain (Chavez-Garcia et al. 2018 families, or the\n"
+                       "differential drive's random obstacle maps and the paper's door) and writes\n"
                        "its heightmap (.png: 16-bit grey scaled to --max-height; .npy: float32 metres)\n"
                        "and, optionally, a hill-shaded picture.");
   c.option("family", family_list(), "terrain family", "bumps")
       .option("seed", "N", "random seed; the same seed gives the same terrain", "0")
       .option("size", "M", "side length in metres", "10")
       .option("cells", "K", "cells per side (resolution = size / cells)", "500")
-      .option("max-height", "H", "heights span [0, H] metres", "0.5")
+      .option("max-height", "H", "heights span [0, H] metres (obstacles, door: their own heights)", "0.5")
       .option("out", "FILE.{png,npy}", "heightmap file to write")
       .option("picture", "FILE.png", "hill-shaded picture to write");
   return c;
@@ -58,20 +60,25 @@ Command terrain_command() {
 int run_terrain(const Command& c) {
   if (!c.is_set("out") && !c.is_set("picture")) c.fail("nothing to write: give --out and/or --picture");
   lmp::TerrainParameters p;
-  p.family = lmp::terrain_family_from_string(c.text("family"));
+  const std::string family = c.text("family");
   p.seed = c.seed("seed");
   p.size = c.positive("size");
   const auto cells = c.integer("cells");
   if (cells < 2 || cells > (1 << 15)) c.fail("--cells must be in [2, 32768], got " + c.text("cells"));
   p.cells = static_cast<int>(cells);
   p.max_height = c.positive("max-height");
-  const lmp::Heightmap map = lmp::generate_terrain(p);
-  std::cout << "terrain " << lmp::to_string(p.family) << " seed " << p.seed << ": " << describe(map) << "\n";
+  // The differential drive's maps: the generator of its datasets, and the paper's door.
+  const lmp::Heightmap map =
+      family == "obstacles" ? lmp::random_obstacle_map({.size = p.size, .resolution = p.size / p.cells, .seed = p.seed})
+      : family == "door"    ? lmp::door_map({.size = p.size, .resolution = p.size / p.cells})
+                            : (p.family = lmp::terrain_family_from_string(family), lmp::generate_terrain(p));
+  p.max_height = std::max(p.max_height, double(map.heights().maxCoeff()));  // obstacle heights are their own
+  std::cout << "terrain " << family << " seed " << p.seed << ": " << describe(map) << "\n";
   if (c.is_set("out")) {
     lmp::write_heightmap(c.text("out"), map, {.resolution = map.resolution(), .height_scale = p.max_height});
     std::cout << "wrote " << c.text("out") << " (read it with --resolution " << map.resolution()
               << (lmp::detail::lower_extension(c.text("out")) == "png"
-                      ? " --height-scale " + c.text("max-height")
+                      ? " --height-scale " + std::to_string(p.max_height)
                       : std::string())
               << ")\n";
   }

@@ -81,7 +81,7 @@ inline Image plan_picture(const Heightmap& map, std::span<const TreeEdge<Eigen::
                    std::span<const double> path_success, const Eigen::Vector2d& goal, double goal_tolerance) {
   MapCanvas canvas(map, hillshade(map));
   const double scale = std::max(1.0, double(std::max(map.rows(), map.cols())) / 500);  // line widths for big maps
-  for (const auto& [from, to, p] : tree) canvas.line(from, to, probability_colour(p), scale, 0.45);
+  for (const auto& [from, to, p] : tree) canvas.line(from, to, probability_colour(p), scale, 0.3);
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     canvas.line(path[i], path[i + 1], {0, 0, 0}, 4 * scale);
     canvas.line(path[i], path[i + 1], probability_colour(path_success[i]), 2.5 * scale);
