@@ -14,6 +14,7 @@
 #include <lmp/io/plan_json.hpp>
 #include <lmp/nn/weights.hpp>
 #include <lmp/version.hpp>
+#include <lmp/viz/eval_plots.hpp>
 
 #include "commands.hpp"
 #include "progress.hpp"
@@ -103,6 +104,7 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
   std::vector<bool> labels;
   double abs_error = 0;
   std::size_t labelled = 0;
+  std::vector<double> predicted, truth;
   // Regression: predictions again (score() keeps only the success probability).
   std::vector<float> patches;
   std::vector<nn::TrainingSample<typename Setup::Net>> samples;
@@ -113,7 +115,9 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
     for (const auto& s : samples) {
       labels.push_back(s.success);
       if (!s.has_regression) continue;
-      abs_error += std::abs(double(net->evaluate(s.patch, s.motion, ws).regression) - double(s.regression));
+      predicted.push_back(double(net->evaluate(s.patch, s.motion, ws).regression));
+      truth.push_back(double(s.regression));
+      abs_error += std::abs(predicted.back() - truth.back());
       ++labelled;
     }
   }
@@ -144,6 +148,18 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
                               {"regression_mae", labelled ? abs_error / double(labelled) : 0.0},
                               {"regression_labelled", labelled}};
   write_json(c.text("out"), report);
+  if (c.is_set("pictures")) {
+    const std::filesystem::path dir = c.text("pictures");
+    std::filesystem::create_directories(dir);
+    write_png(dir / "roc.png", roc_picture(scores, labels));
+    write_png(dir / "calibration.png", calibration_picture(table));
+    const bool rover = d.manifest.setup == "rover";
+    if (!predicted.empty()) {
+      write_png(dir / "regression.png", regression_picture(predicted, truth, rover ? 1.0 : 0.01,
+                                                           rover ? "DURATION (S)" : "DISTANCE TRAVELLED (M)"));
+    }
+    std::cout << "wrote " << dir.string() << "/{roc,calibration,regression}.png\n";
+  }
   std::cout << split_name << ": " << ids.size() << " motions (" << fixed(100.0 * double(positives) / double(ids.size()), 1)
             << "% successful): AUC " << fixed(auc) << ", ECE " << fixed(ece) << ", precision " << fixed(100 * pr.precision, 2)
             << "% and recall " << fixed(100 * pr.recall, 2) << "% at tau " << tau << ", regression MAE "
@@ -183,7 +199,8 @@ Command eval_command() {
       .required("data", "DIR", "dataset directory")
       .option("split", "train|validation|evaluation", "which terrains", "evaluation")
       .option("tau", "T", "threshold for precision and recall (default: 0.98 diffdrive, 0.5 rover)")
-      .required("out", "REPORT.json", "report to write");
+      .required("out", "REPORT.json", "report to write")
+      .option("pictures", "DIR", "also write roc.png, calibration.png and regression.png there");
   return c;
 }
 

@@ -183,7 +183,8 @@ expect_success "train" train --out "$dir/m1.safetensors"
 grep -q "epoch 2: train loss" "$dir/out" && ok || bad "train reports every epoch"
 expect_success "train again" train --out "$dir/m2.safetensors"
 cmp -s "$dir/m1.safetensors" "$dir/m2.safetensors" && ok || bad "train: the same seed gives the same weights"
-expect_success "eval" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --out "$dir/report.json"
+expect_success "eval" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --out "$dir/report.json" --pictures "$dir/pics"
+[[ -s "$dir/pics/roc.png" && -s "$dir/pics/calibration.png" && -s "$dir/pics/regression.png" ]] && ok || bad "eval draws its pictures"
 "$lmp_python" - "$dir/report.json" <<'PY' && ok || bad "the eval report holds AUC, calibration, precision and recall"
 import json, sys
 r = json.load(open(sys.argv[1]))
