@@ -14,6 +14,9 @@
 
 #include <lmp/data/dataset.hpp>
 #include <lmp/sim/diffdrive.hpp>
+#ifdef LMP_HAVE_MUJOCO
+#include <lmp/sim/rover.hpp>
+#endif
 
 #include "commands.hpp"
 #include "progress.hpp"
@@ -51,6 +54,32 @@ void print_summary(const data::Dataset& d) {
   }
 }
 
+#ifdef LMP_HAVE_MUJOCO
+// The motions of chunk c of a rover dataset: from random poses (kept 0.7 m inside the map) the
+// rover settles, then drives to targets 0.15-0.5 m away in random directions, chaining up to
+// four motions while they succeed. Poses where it rolls over while settling are drawn again.
+std::vector<data::MotionRecord> rover_chunk(const Heightmap& map, const data::Manifest& m, std::size_t c) {
+  sim::RoverSimulator simulator(map);
+  Rng rng(m.chunk_seed(c));
+  std::vector<data::MotionRecord> records;
+  const std::size_t n = m.chunk_size(c);
+  const Eigen::Vector2d lo = map.origin() + Eigen::Vector2d(0.7, 0.7), hi = map.origin() + map.extent() - Eigen::Vector2d(0.7, 0.7);
+  while (records.size() < n) {
+    Pose2<double> start = simulator.settle({uniform(rng, lo.x(), hi.x()), uniform(rng, lo.y(), hi.y()), uniform(rng, -M_PI, M_PI)});
+    if (simulator.up_z() < 0.5) continue;
+    for (int k = 0; k < 4 && records.size() < n; ++k) {
+      const double d = uniform(rng, 0.15, 0.5), a = uniform(rng, -M_PI, M_PI);
+      const auto o = simulator.drive_to(start.position() + d * Eigen::Vector2d(std::cos(start.theta + a), std::sin(start.theta + a)));
+      records.push_back({std::uint32_t(m.chunk_terrain(c)), start.x, start.y, start.theta, {d * std::cos(a), d * std::sin(a)},
+                         o.success, o.success ? o.duration : 0.0, o.failure});
+      if (!o.success) break;
+      start = simulator.pose();
+    }
+  }
+  return records;
+}
+#endif
+
 // "i/n" for --shard.
 std::pair<std::size_t, std::size_t> shard_of(const Command& c) {
   const std::string text = c.text("shard");
@@ -74,7 +103,8 @@ Command collect_command() {
                        "an interrupted run resumes where it stopped, and shards (--shard i/n, e.g. one\n"
                        "per machine, all writing into the same --out) split the chunks between them.\n"
                        "The same seed gives the same dataset for any thread count or sharding.\n"
-                       "  diffdrive: the kinematic differential drive with an arm, on random obstacle maps");
+                       "  diffdrive: the kinematic differential drive with an arm, on random obstacle maps\n"
+                       "  rover:     a skid-steer rover in MuJoCo on the terrain families (needs MuJoCo)");
   c.required("setup", "diffdrive|rover", "robot and simulator")
       .required("terrains", "N", "terrains (split by terrain: 1/4 evaluation, 1/6 validation, the rest train)")
       .required("motions", "M", "motions in the whole dataset")
@@ -88,8 +118,10 @@ Command collect_command() {
 
 int run_collect(const Command& c) {
   const std::string setup = c.text("setup");
-  if (setup == "rover") c.fail("the rover's MuJoCo simulator is not part of this build yet: use --setup diffdrive");
-  if (setup != "diffdrive") c.fail("--setup must be diffdrive or rover, got '" + setup + "'");
+  if (setup != "diffdrive" && setup != "rover") c.fail("--setup must be diffdrive or rover, got '" + setup + "'");
+#ifndef LMP_HAVE_MUJOCO
+  if (setup == "rover") c.fail("this lmp was built without MuJoCo (apt-get install libmujoco-dev libqhull-dev, reconfigure)");
+#endif
   const auto count = [&](const char* name, std::int64_t max) {
     const auto v = c.integer(name);
     if (v <= 0 || v > max) c.fail(std::string("--") + name + " must be in [1, " + std::to_string(max) + "], got " + c.text(name));
@@ -103,8 +135,19 @@ int run_collect(const Command& c) {
   const std::size_t threads = count("threads", 256);
   const auto splits = data::split_terrains(count("terrains", 100'000));
   for (std::size_t t = 0; t < splits.size(); ++t) {
-    data::TerrainRef ref{.generator = "obstacles", .split = splits[t]};
-    ref.obstacles.seed = m.seed * 1'000'003 + t;
+    data::TerrainRef ref{.generator = setup == "rover" ? "family" : "obstacles", .split = splits[t]};
+    ref.obstacles.seed = ref.family.seed = m.seed * 1'000'003 + t;
+    if (setup == "rover") {
+      // 5 m x 5 m at 2 cm, the families in turn, each as high as keeps the success rate of
+      // the chained motions near 70% (the paper's data: 76% successful).
+      static constexpr std::array<std::pair<TerrainFamily, double>, 6> heights{
+          {{TerrainFamily::bumps, 0.5}, {TerrainFamily::holes, 0.18}, {TerrainFamily::slope_rocks, 0.3},
+           {TerrainFamily::steps, 0.25}, {TerrainFamily::rails, 0.18}, {TerrainFamily::bars, 0.3}}};
+      ref.family.family = heights[t % heights.size()].first;
+      ref.family.max_height = heights[t % heights.size()].second;
+      ref.family.size = 5;
+      ref.family.cells = 250;
+    }
     m.terrains.push_back(ref);
   }
   const auto [shard, shards] = shard_of(c);
@@ -137,7 +180,11 @@ int run_collect(const Command& c) {
           const std::size_t k = todo[i];
           auto& map = maps[m.chunk_terrain(k)];
           if (!map) map = std::make_unique<Heightmap>(m.terrains[m.chunk_terrain(k)].make());
+#ifdef LMP_HAVE_MUJOCO
+          dir.write_chunk(k, setup == "rover" ? rover_chunk(*map, m, k) : diffdrive_chunk(*map, m, k));
+#else
           dir.write_chunk(k, diffdrive_chunk(*map, m, k));
+#endif
           progress.add(m.chunk_size(k));
           const std::lock_guard lock(failure_mutex);
           if (failure) return;

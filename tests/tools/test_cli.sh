@@ -176,7 +176,16 @@ expect_error "collect: zero motions" "--motions must be in" "$lmp" collect --set
 expect_error "collect: two terrains" "at least 3 terrains" "$lmp" collect --setup diffdrive --terrains 2 --motions 10 --out "$dir/ds4"
 expect_error "collect: bad shard" "--shard needs i/n" collect --shard 2/2 --out "$dir/ds4"
 expect_error "collect: malformed shard" "--shard needs i/n" collect --shard x --out "$dir/ds4"
-expect_error "collect: rover not built" "not part of this build" "$lmp" collect --setup rover --terrains 3 --motions 10 --out "$dir/ds4"
+rover() { "$lmp" collect --setup rover --terrains 3 --motions 8 --chunk 4 --seed 2 "$@"; }
+if rover --out "$dir/rv1" >"$dir/out" 2>"$dir/err"; then
+  ok
+  rover --threads 2 --out "$dir/rv2" >/dev/null 2>&1
+  same_dataset "$dir/rv1" "$dir/rv2" && ok || bad "collect rover: the same seed gives the same dataset"
+elif grep -q "built without MuJoCo" "$dir/err"; then
+  ok  # a build without MuJoCo says so
+else
+  bad "collect rover: $(cat "$dir/err")"
+fi
 # --- lmp train, lmp eval -------------------------------------------------------------------
 train() { "$lmp" train --data "$dir/ds1" --epochs 2 --batch 32 --seed 3 "$@"; }
 expect_success "train" train --out "$dir/m1.safetensors"

@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+
+// The MuJoCo rover: plausible behaviour on flat ground, steps and side slopes, and determinism.
+// Built only when MuJoCo is found (its own executable: only this test links MuJoCo).
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include <lmp/sim/rover.hpp>
+
+namespace {
+// A 5 m x 5 m map at 2 cm whose height is f(x, y).
+template <class F>
+lmp::Heightmap map_of(F f) {
+  lmp::HeightArray h(250, 250);
+  for (int r = 0; r < 250; ++r) {
+    for (int c = 0; c < 250; ++c) h(r, c) = float(f((c + 0.5) * 0.02, (r + 0.5) * 0.02));
+  }
+  return lmp::Heightmap(std::move(h), 0.02);
+}
+// One motion from a settled pose to a target `d` metres away at angle `a` in the robot frame.
+lmp::sim::RoverOutcome motion(lmp::sim::RoverSimulator& sim, lmp::Pose2<double> q, double d, double a) {
+  const auto s = sim.settle(q);
+  return sim.drive_to(s.position() + d * Eigen::Vector2d(std::cos(s.theta + a), std::sin(s.theta + a)));
+}
+}  // namespace
+
+TEST_CASE("rover: at least 95% of random motions on flat ground succeed, within the timeout") {
+  const auto flat = map_of([](double, double) { return 0.0; });
+  lmp::sim::RoverSimulator sim(flat);
+  lmp::Rng rng(1);
+  int successes = 0;
+  for (int i = 0; i < 20; ++i) {
+    const auto o = motion(sim, {lmp::uniform(rng, 1, 4), lmp::uniform(rng, 1, 4), lmp::uniform(rng, -3, 3)},
+                          lmp::uniform(rng, 0.15, 0.5), lmp::uniform(rng, -3, 3));
+    successes += o.success;
+    if (o.success) CHECK(o.duration > 0.3);
+    CHECK(o.duration < 10.01);
+  }
+  CHECK(successes >= 19);
+}
+
+TEST_CASE("rover: a 3 cm step is climbed, a 15 cm step (above the wheel radius) is not") {
+  for (const double step : {0.03, 0.15}) {
+    CAPTURE(step);
+    const auto map = map_of([&](double x, double) { return x >= 2.6 ? step : 0.0; });
+    lmp::sim::RoverSimulator sim(map);
+    const auto o = motion(sim, {2.25, 2.5, 0}, 0.5, 0);  // the front wheels start 0.1 m before the step
+    CHECK(o.success == (step < 0.1));
+    if (!o.success) CHECK((o.failure == lmp::data::Failure::stuck || o.failure == lmp::data::Failure::timeout));
+  }
+}
+
+TEST_CASE("rover: driving along a 10 degree side slope works; a 45 degree side slope fails") {
+  for (const double degrees : {10.0, 45.0}) {
+    CAPTURE(degrees);
+    const double slope = std::tan(degrees * M_PI / 180);
+    const auto map = map_of([&](double, double y) { return slope * y; });
+    lmp::sim::RoverSimulator sim(map);
+    const auto o = motion(sim, {2.5, 2.5, 0}, 0.4, 0);  // along x: the slope is on the rover's side
+    CHECK(o.success == (degrees < 20));
+  }
+}
+
+TEST_CASE("rover: the same start and target give the same outcome; off-map starts are refused") {
+  const auto map = map_of([](double x, double y) { return 0.05 * std::sin(3 * x) * std::cos(2 * y); });
+  lmp::sim::RoverSimulator a(map), b(map);
+  const auto oa = motion(a, {2, 2, 0.3}, 0.4, 1.0), ob = motion(b, {2, 2, 0.3}, 0.4, 1.0);
+  CHECK(oa.success == ob.success);
+  CHECK(oa.duration == ob.duration);
+  CHECK(oa.end == ob.end);
+  CHECK_THROWS_AS((void)a.settle({-1, 2, 0}), lmp::Error);
+}
