@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <lmp/detail/file.hpp>
+#include <lmp/detail/json.hpp>
 #include <lmp/error.hpp>
 #include <lmp/io/npy.hpp>
 #include <lmp/terrain/heightmap.hpp>
@@ -197,12 +198,7 @@ inline nlohmann::json manifest_json(const Manifest& m) {
 
 /// Parses dataset.json's text. \throws lmp::Error naming the file and the field.
 inline Manifest parse_manifest(std::string_view text, const std::string& name) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(name + ": not valid JSON (" + e.what() + ")");
-  }
+  const nlohmann::json j = lmp::detail::parse_json(text, name);
   if (!j.is_object()) throw Error(name + ": expected an object");
   if (detail::get<std::string>(j, "format", name) != "lmp-motions") throw Error(name + ": not an lmp motion dataset");
   if (detail::get<int>(j, "version", name) != 1) throw Error(name + ": unsupported version (this lmp reads version 1)");

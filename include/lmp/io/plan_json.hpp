@@ -12,6 +12,7 @@
 #include <type_traits>
 
 #include <lmp/detail/file.hpp>
+#include <lmp/detail/json.hpp>
 #include <lmp/error.hpp>
 #include <lmp/planner/plan.hpp>
 #include <lmp/space/se2.hpp>
@@ -111,12 +112,7 @@ inline double finite_number(const nlohmann::json& j, const std::string& where) {
 /// p_success lies in [0, 1]; controls, if any, are on every edge of a diffdrive plan.
 /// \throws lmp::Error naming the file and the offending field.
 inline PlanFile parse_plan_json(std::string_view text, const std::string& name) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(name + ": not valid JSON (" + e.what() + ")");
-  }
+  const nlohmann::json j = lmp::detail::parse_json(text, name);
   PlanFile plan;
   const auto& setup = detail::member(j, "setup", name);
   if (!setup.is_string() || (setup != "rover" && setup != "diffdrive")) {

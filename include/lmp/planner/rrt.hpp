@@ -80,11 +80,7 @@ class Rrt {
         ++stats.rejected_out_of_range;
         continue;
       }
-      if (!node.features) {
-        node.features = model_.features(node.state);
-        ++stats.features_calls;
-      }
-      const MotionEstimate e = model_.estimate(*node.features, node.state, to);
+      const MotionEstimate e = model_.estimate(detail::cached_features(node, model_, stats), node.state, to);
       ++stats.estimate_calls;
       if (!(e.success > params_.tau)) {
         ++stats.rejected_infeasible;

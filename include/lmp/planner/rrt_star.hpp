@@ -172,11 +172,7 @@ class RrtStar {
   }
 
   const typename M::Features& features(std::size_t i, PlannerStats& stats) {
-    if (!tree_[i].features) {
-      tree_[i].features = model_.features(tree_[i].state);
-      ++stats.features_calls;
-    }
-    return *tree_[i].features;
+    return detail::cached_features(tree_[i], model_, stats);
   }
 
   // Moves node i under new_parent and updates the costs of its whole subtree.

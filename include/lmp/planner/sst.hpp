@@ -89,7 +89,7 @@ class Sst {
       if (!reaches(space, goal, node_at(node).state) || !(node_at(node).cost < best.cost)) return;
       if (!best.solved) stats.first_solution_seconds = clock.wall_seconds();
       best.states.clear(), best.estimates.clear(), best.edge_costs.clear(), best.controls.clear();
-      extract(node, best);
+      detail::extract_path(tree_, node, best);
       stats.cost_trace.push_back({stats.iterations, clock.wall_seconds(), best.cost});
     };
     improve(0);
@@ -202,11 +202,7 @@ class Sst {
   }
 
   const typename M::Features& features(std::size_t i, PlannerStats& stats) {
-    if (!tree_[i].features) {
-      tree_[i].features = model_.features(tree_[i].state);
-      ++stats.features_calls;
-    }
-    return *tree_[i].features;
+    return detail::cached_features(tree_[i], model_, stats);
   }
 
   // Node i loses its witness: it leaves the active set (and is never selected again), and goes
@@ -223,20 +219,6 @@ class Sst {
       --tree_[parent].children;
       i = parent;
     }
-  }
-
-  void extract(std::size_t end, ControlPlan<State, Control>& plan) const {
-    std::vector<std::size_t> chain;
-    for (std::size_t i = end; i != 0; i = tree_[i].parent) chain.push_back(i);
-    plan.states.push_back(tree_[0].state);
-    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
-      plan.states.push_back(tree_[*it].state);
-      plan.controls.push_back(tree_[*it].control);
-      plan.estimates.push_back(tree_[*it].incoming);
-      plan.edge_costs.push_back(tree_[*it].edge_cost);
-    }
-    plan.cost = tree_[end].cost;
-    plan.solved = true;
   }
 
   Sys system_;

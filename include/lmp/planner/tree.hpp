@@ -34,19 +34,30 @@ void check_query(const Space& space, const State& start, const Goal<State>& goal
 }
 
 /// Fills `plan` with the path from the root (node 0) to node `end` of a tree whose nodes hold
-/// state, parent, incoming (estimate), edge_cost and cost.
-template <class Node, class State>
-void extract_path(const std::vector<Node>& tree, std::size_t end, Plan<State>& plan) {
+/// state, parent, incoming (estimate), edge_cost and cost; and a control, for a ControlPlan.
+template <class Node, class PlanT>
+void extract_path(const std::vector<Node>& tree, std::size_t end, PlanT& plan) {
   std::vector<std::size_t> chain;
   for (std::size_t i = end; i != 0; i = tree[i].parent) chain.push_back(i);
   plan.states.push_back(tree[0].state);
   for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+    if constexpr (requires { plan.controls; }) plan.controls.push_back(tree[*it].control);
     plan.states.push_back(tree[*it].state);
     plan.estimates.push_back(tree[*it].incoming);
     plan.edge_costs.push_back(tree[*it].edge_cost);
   }
   plan.cost = tree[end].cost;
   plan.solved = true;
+}
+
+/// A node's features, computed by the model the first time they are asked for (once per node).
+template <class Node, class Model>
+const auto& cached_features(Node& node, const Model& model, PlannerStats& stats) {
+  if (!node.features) {
+    node.features = model.features(node.state);
+    ++stats.features_calls;
+  }
+  return *node.features;
 }
 
 /// The edges of a tree stored as in extract_path, skipping slots marked dead by `alive(node)`.
