@@ -39,6 +39,10 @@ endif()
 add_executable(lmp_tests_no_allocation nn/no_allocation.cpp)
 target_link_libraries(lmp_tests_no_allocation PRIVATE lmp::lmp lmp_warnings)
 add_test(NAME "nn: evaluations allocate nothing" COMMAND lmp_tests_no_allocation)
+add_executable(lmp_tests_memory_per_node planner/memory_per_node.cpp)
+target_link_libraries(lmp_tests_memory_per_node PRIVATE lmp::lmp lmp_warnings)
+target_include_directories(lmp_tests_memory_per_node PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME "planner: memory per tree node stays bounded" COMMAND lmp_tests_memory_per_node)
 
 # A stack of layers whose shapes do not chain must fail to compile, with a readable message.
 add_test(NAME "nn: mismatched layers do not compile"
