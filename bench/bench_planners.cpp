@@ -39,6 +39,10 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/control/SpaceInformation.h>
+#include <ompl/control/planners/sst/SST.h>
+#include <ompl/control/spaces/RealVectorControlSpace.h>
 #include <ompl/util/Console.h>
 #endif
 
@@ -89,9 +93,11 @@ struct RiskyDisc {
   }
 };
 
+// Burns `seconds` of this thread's CPU time (not wall time: the busy cost stays the same on a
+// loaded machine, like a network evaluation's).
 void spin(double seconds) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < end) {
+  const double end = lmp::detail::thread_cpu_seconds() + seconds;
+  while (lmp::detail::thread_cpu_seconds() < end) {
   }
 }
 
@@ -103,6 +109,30 @@ struct Busy : RiskyDisc {
     return RiskyDisc::features(q);
   }
 };
+
+// Control motions in a 2 m x 2 m room split at y = 1 by a 0.1 m wall with a 0.3 m opening: a 1 s
+// control fails if its arc (20 samples) enters the wall.
+struct DoorRoom {
+  using Features = char;
+  [[nodiscard]] Features features(const lmp::Pose2<double>&) const { return 0; }
+  [[nodiscard]] lmp::MotionEstimate estimate(Features, const lmp::Pose2<double>& q, const lmp::Twist& u) const {
+    for (int k = 1; k <= 20; ++k) {
+      const auto p = lmp::unicycle_arc(q, u, k / 20.0);
+      if (std::abs(p.y - 1.0) < 0.05 && std::abs(p.x - 1.0) > 0.15) return {0, 1};
+    }
+    return {1, 1};
+  }
+};
+template <int Microseconds>
+struct BusyDoorRoom : DoorRoom {
+  [[nodiscard]] Features features(const lmp::Pose2<double>& q) const {
+    spin(Microseconds * 1e-6);
+    return DoorRoom::features(q);
+  }
+};
+const lmp::Pose2<double> room_start{1.0, 0.4, 1.5707963};
+const lmp::Goal<lmp::Pose2<double>> room_goal{{1.0, 1.6, 0}, 0.1};
+lmp::UnicycleSystem room() { return lmp::UnicycleSystem(lmp::Se2Space<double>(lmp::Box<double, 2>({0, 0}, {2, 2}), 0.5)); }
 
 const lmp::Goal<State> goal{{9, 9}, 0.3};
 const State start(1, 1);
@@ -139,6 +169,19 @@ void lmp_rrt_star(benchmark::State& state) {
         plane(), Model{}, {}, {.range = 0.45, .tau = 0.5, .budget = {.max_cpu_seconds = cpu_budget}});
     const double cpu0 = lmp::detail::thread_cpu_seconds();
     const auto plan = planner.solve(start, goal);
+    report(state, plan.stats, lmp::detail::thread_cpu_seconds() - cpu0, plan.cost, heap_in_use - heap0);
+  }
+}
+
+// lmp's Sst with K controls per iteration (K = 1 is OMPL's SST: one random control).
+template <class Model, int K>
+void lmp_sst(benchmark::State& state) {
+  for (auto _ : state) {
+    const std::size_t heap0 = heap_in_use;
+    lmp::Sst<lmp::UnicycleSystem, Model, lmp::EdgeCount> planner(
+        room(), Model{}, {}, {.controls = K, .tau = 0.5, .budget = {.max_cpu_seconds = cpu_budget}});
+    const double cpu0 = lmp::detail::thread_cpu_seconds();
+    const auto plan = planner.solve(room_start, room_goal);
     report(state, plan.stats, lmp::detail::thread_cpu_seconds() - cpu0, plan.cost, heap_in_use - heap0);
   }
 }
@@ -259,6 +302,92 @@ void ompl_planner(benchmark::State& state, bool reachable) {
 }
 #endif
 
+#ifdef LMP_BENCH_OMPL
+namespace oc = ompl::control;
+
+// Counts OMPL SST's iterations: each draws one control.
+class CountingControlSampler : public oc::ControlSampler {
+ public:
+  CountingControlSampler(const oc::ControlSpace* space, std::size_t& count)
+      : oc::ControlSampler(space), inner_(space->allocDefaultControlSampler()), count_(count) {}
+  void sample(oc::Control* c) override { ++count_, inner_->sample(c); }
+
+ private:
+  oc::ControlSamplerPtr inner_;
+  std::size_t& count_;
+};
+
+class UnitEdges : public ob::OptimizationObjective {
+ public:
+  using ob::OptimizationObjective::OptimizationObjective;
+  ob::Cost stateCost(const ob::State*) const override { return identityCost(); }
+  ob::Cost motionCost(const ob::State*, const ob::State*) const override { return ob::Cost(1); }
+};
+
+// OMPL's control SST on the same room and model: the propagator makes one full model call per
+// control and marks an infeasible motion's end out of bounds, so that OMPL discards it.
+template <class Model>
+void ompl_sst(benchmark::State& state) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  for (auto _ : state) {
+    const std::size_t heap0 = heap_in_use;
+    std::size_t samples = 0, calls = 0;
+    auto space = std::make_shared<ob::SE2StateSpace>();
+    ob::RealVectorBounds bounds(2);
+    bounds.setLow(0), bounds.setHigh(2);
+    space->setBounds(bounds);
+    auto controls = std::make_shared<oc::RealVectorControlSpace>(space, 2);
+    ob::RealVectorBounds limits(2);
+    limits.setLow(0, -0.08), limits.setHigh(0, 0.08), limits.setLow(1, -0.5), limits.setHigh(1, 0.5);
+    controls->setBounds(limits);
+    controls->setControlSamplerAllocator(
+        [&](const oc::ControlSpace* cs) { return std::make_shared<CountingControlSampler>(cs, samples); });
+    auto si = std::make_shared<oc::SpaceInformation>(space, controls);
+    const Model model;
+    si->setStatePropagator([&](const ob::State* from, const oc::Control* c, double, ob::State* to) {
+      const auto* s = from->as<ob::SE2StateSpace::StateType>();
+      const double* u = c->as<oc::RealVectorControlSpace::ControlType>()->values;
+      const lmp::Pose2<double> q{s->getX(), s->getY(), s->getYaw()};
+      const lmp::Twist twist{u[0] < 0 ? -0.08 : 0.08, u[1]};  // v is +-8 cm/s, as lmp samples it
+      ++calls;
+      const bool feasible = model.estimate(model.features(q), q, twist).success > 0.5;
+      const auto end = lmp::unicycle_arc(q, twist, 1.0);
+      auto* t = to->as<ob::SE2StateSpace::StateType>();
+      t->setXY(feasible ? end.x : -1.0, end.y);
+      t->setYaw(end.theta);
+    });
+    si->setStateValidityChecker([&](const ob::State* s) { return si->satisfiesBounds(s); });
+    si->setPropagationStepSize(1.0);
+    si->setMinMaxControlDuration(1, 1);
+    si->setup();
+    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+    ob::ScopedState<ob::SE2StateSpace> s(space), g(space);
+    s->setXY(room_start.x, room_start.y), s->setYaw(room_start.theta);
+    g->setXY(room_goal.state.x, room_goal.state.y), g->setYaw(0);
+    pdef->setStartAndGoalStates(s, g, room_goal.tolerance);
+    pdef->setOptimizationObjective(std::make_shared<UnitEdges>(si));
+    auto planner = std::make_shared<oc::SST>(si);
+    planner->setSelectionRadius(0.2);
+    planner->setPruningRadius(0.1);
+    planner->setGoalBias(0.05);
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+    const double cpu0 = lmp::detail::thread_cpu_seconds();
+    planner->solve(ob::PlannerTerminationCondition([&] { return lmp::detail::thread_cpu_seconds() - cpu0 >= cpu_budget; }));
+    const double cpu = lmp::detail::thread_cpu_seconds() - cpu0;
+    oc::PlannerData data(si);
+    planner->getPlannerData(data);
+    lmp::PlannerStats stats;
+    stats.iterations = samples;
+    stats.features_calls = calls;
+    stats.tree_size = data.numVertices();
+    const double cost = pdef->hasExactSolution() ? double(pdef->getSolutionPath()->as<oc::PathControl>()->getControlCount())
+                                                 : std::numeric_limits<double>::infinity();
+    report(state, stats, cpu, cost, heap_in_use - heap0);
+  }
+}
+#endif
+
 // With the RoverNet: the paper's 120 s tree of 10,000 edges. tau = 0 so that every in-range
 // motion joins the tree whatever the (untrained) weights say: the network's work is the same.
 void lmp_rrt_star_rovernet(benchmark::State& state) {
@@ -320,6 +449,14 @@ BENCHMARK_CAPTURE(ompl_rrt, Busy<100>, Busy<100>{})->Iterations(1)->Unit(benchma
 BENCHMARK_CAPTURE(ompl_rrt_star, RiskyDisc, RiskyDisc{})->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(ompl_rrt_star, Busy<1>, Busy<1>{})->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(ompl_rrt_star, Busy<100>, Busy<100>{})->Iterations(1)->Unit(benchmark::kMillisecond);
+#endif
+LMP_PLANNER_BENCH(lmp_sst, DoorRoom, 1);
+LMP_PLANNER_BENCH(lmp_sst, BusyDoorRoom<100>, 1);
+LMP_PLANNER_BENCH(lmp_sst, DoorRoom, 10);
+LMP_PLANNER_BENCH(lmp_sst, BusyDoorRoom<100>, 10);
+#ifdef LMP_BENCH_OMPL
+BENCHMARK_TEMPLATE(ompl_sst, DoorRoom)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(ompl_sst, BusyDoorRoom<100>)->Iterations(1)->Unit(benchmark::kMillisecond);
 #endif
 BENCHMARK(lmp_rrt_star_rovernet)->Arg(10'500)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(lmp_sst_diffdrivenet)->Iterations(1)->Unit(benchmark::kMillisecond);
