@@ -195,6 +195,13 @@ State vec(const ob::State* s) {
   return {v->values[0], v->values[1]};
 }
 
+// Runs an OMPL planner for the CPU budget; returns the CPU seconds it took.
+double solve_for_cpu_budget(ob::Planner& planner) {
+  const double cpu0 = lmp::detail::thread_cpu_seconds();
+  planner.solve(ob::PlannerTerminationCondition([&] { return lmp::detail::thread_cpu_seconds() - cpu0 >= cpu_budget; }));
+  return lmp::detail::thread_cpu_seconds() - cpu0;
+}
+
 // One full model call, counted.
 template <class Model>
 struct Counted {
@@ -285,9 +292,7 @@ void ompl_planner(benchmark::State& state, bool reachable) {
     planner->setGoalBias(0.05);
     planner->setProblemDefinition(pdef);
     planner->setup();
-    const double cpu0 = lmp::detail::thread_cpu_seconds();
-    planner->solve(ob::PlannerTerminationCondition([&] { return lmp::detail::thread_cpu_seconds() - cpu0 >= cpu_budget; }));
-    const double cpu = lmp::detail::thread_cpu_seconds() - cpu0;
+    const double cpu = solve_for_cpu_budget(*planner);
     ob::PlannerData data(si);
     planner->getPlannerData(data);
     lmp::PlannerStats stats;
@@ -372,9 +377,7 @@ void ompl_sst(benchmark::State& state) {
     planner->setGoalBias(0.05);
     planner->setProblemDefinition(pdef);
     planner->setup();
-    const double cpu0 = lmp::detail::thread_cpu_seconds();
-    planner->solve(ob::PlannerTerminationCondition([&] { return lmp::detail::thread_cpu_seconds() - cpu0 >= cpu_budget; }));
-    const double cpu = lmp::detail::thread_cpu_seconds() - cpu0;
+    const double cpu = solve_for_cpu_budget(*planner);
     oc::PlannerData data(si);
     planner->getPlannerData(data);
     lmp::PlannerStats stats;

@@ -133,6 +133,12 @@ class Command {
     }
     return v;
   }
+  /// A count in [1, max]. \throws lmp::Error naming the option otherwise.
+  [[nodiscard]] std::size_t count(const std::string& name, std::int64_t max) const {
+    const std::int64_t v = integer(name);
+    if (v < 1 || v > max) fail("--" + name + " must be in [1, " + std::to_string(max) + "], got " + text(name));
+    return std::size_t(v);
+  }
   [[nodiscard]] std::uint64_t seed(const std::string& name) const {
     const std::string s = text(name);
     std::uint64_t v = 0;

@@ -122,18 +122,13 @@ int run_collect(const Command& c) {
 #ifndef LMP_HAVE_MUJOCO
   if (setup == "rover") c.fail("this lmp was built without MuJoCo (apt-get install libmujoco-dev libqhull-dev, reconfigure)");
 #endif
-  const auto count = [&](const char* name, std::int64_t max) {
-    const auto v = c.integer(name);
-    if (v <= 0 || v > max) c.fail(std::string("--") + name + " must be in [1, " + std::to_string(max) + "], got " + c.text(name));
-    return std::size_t(v);
-  };
   data::Manifest m;
   m.setup = setup;
   m.seed = c.seed("seed");
-  m.motions = count("motions", std::int64_t(1) << 34);
-  m.motions_per_chunk = count("chunk", 1'000'000);
-  const std::size_t threads = count("threads", 256);
-  const auto splits = data::split_terrains(count("terrains", 100'000));
+  m.motions = c.count("motions", std::int64_t(1) << 34);
+  m.motions_per_chunk = c.count("chunk", 1'000'000);
+  const std::size_t threads = c.count("threads", 256);
+  const auto splits = data::split_terrains(c.count("terrains", 100'000));
   for (std::size_t t = 0; t < splits.size(); ++t) {
     data::TerrainRef ref{.generator = setup == "rover" ? "family" : "obstacles", .split = splits[t]};
     ref.obstacles.seed = ref.family.seed = m.seed * 1'000'003 + t;

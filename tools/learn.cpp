@@ -38,11 +38,7 @@ template <class Setup>
 int train_with(const Command& c, const data::Dataset& d) {
   const data::TrainingSet<Setup> set(d);
   data::FitOptions o;
-  const auto positive_int = [&](const char* name) {
-    const auto v = c.integer(name);
-    if (v < 1 || v > 1'000'000) c.fail(std::string("--") + name + " must be in [1, 1000000], got " + c.text(name));
-    return int(v);
-  };
+  const auto positive_int = [&](const char* name) { return int(c.count(name, 1'000'000)); };
   o.epochs = positive_int("epochs");
   o.batch = std::size_t(positive_int("batch"));
   o.learning_rate = c.positive("lr");

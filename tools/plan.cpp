@@ -194,9 +194,7 @@ int run_plan(const Command& c) {
   if (!(q.tau > 0 && q.tau < 1)) c.fail("--tau must lie in (0, 1), got " + c.text("tau"));
   q.budget.max_wall_seconds = c.positive("time");
   if (c.is_set("iterations")) {
-    const auto n = c.integer("iterations");
-    if (n <= 0) c.fail("--iterations must be positive, got " + c.text("iterations"));
-    q.budget.max_iterations = std::size_t(n);
+    q.budget.max_iterations = c.count("iterations", std::int64_t(1) << 40);
   }
   q.seed = c.seed("seed");
   return rover ? plan_rover(c, map, q) : plan_diffdrive(c, map, q);

@@ -141,7 +141,7 @@ expect_error "plan: tau 1" "--tau must lie in (0, 1)" plan_rover --tau 1
 expect_error "plan: tau NaN" "needs a finite number" plan_rover --tau nan
 expect_error "plan: zero time" "--time' must be positive" plan_rover --time 0
 expect_error "plan: negative time" "--time' must be positive" plan_rover --time -1
-expect_error "plan: zero iterations" "--iterations must be positive" plan_rover --iterations 0
+expect_error "plan: zero iterations" "--iterations must be in [1, " plan_rover --iterations 0
 expect_error "plan: zero resolution" "--resolution' must be positive" plan_rover --resolution 0
 expect_error "plan: start outside" "the start (9.000000, 0.500000) lies outside the map" plan_rover --start 9,0.5,0
 expect_error "plan: goal outside" "the goal" plan_rover --goal -1,2
