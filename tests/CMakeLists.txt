@@ -29,12 +29,13 @@ lmp_add_test_folder(sim)
 lmp_add_test_folder(data)
 add_subdirectory(fuzz)
 
-# The MuJoCo rover, only where MuJoCo is (scripts/setup installs it).
+# The MuJoCo rover and the cross-check of the diffdrive simulator, only where MuJoCo is
+# (scripts/setup installs it).
 find_package(mujoco QUIET)
 if(mujoco_FOUND)
-  add_executable(lmp_tests_rover sim/rover_test.cpp)
-  target_link_libraries(lmp_tests_rover PRIVATE lmp::lmp lmp_warnings lmp_test_main mujoco::mujoco)
-  add_test(NAME "sim: MuJoCo rover" COMMAND lmp_tests_rover)
+  add_executable(lmp_tests_mujoco sim/rover_test.cpp sim/diffdrive_mujoco_test.cpp)
+  target_link_libraries(lmp_tests_mujoco PRIVATE lmp::lmp lmp_warnings lmp_test_main mujoco::mujoco)
+  add_test(NAME "sim: MuJoCo rover and diffdrive cross-check" COMMAND lmp_tests_mujoco)
 endif()
 add_executable(lmp_tests_no_allocation nn/no_allocation.cpp)
 target_link_libraries(lmp_tests_no_allocation PRIVATE lmp::lmp lmp_warnings)

@@ -45,6 +45,12 @@ int train_with(const Command& c, const data::Dataset& d) {
   o.seed = c.seed("seed");
   o.threads = positive_int("threads");
   o.patience = positive_int("patience");
+  if (c.is_set("regression-weight")) {
+    o.regression_weight = c.real("regression-weight");
+    if (!(*o.regression_weight >= 0) || !std::isfinite(*o.regression_weight)) {
+      c.fail("--regression-weight must be finite and not negative, got " + c.text("regression-weight"));
+    }
+  }
   auto net = std::make_unique<typename Setup::Net>();
   std::cout << "training " << Setup::Net::Arch::name << " (" << Setup::Net::parameter_count << " parameters) on "
             << set.split(data::Split::train).size() << " motions, validating on " << set.split(data::Split::validation).size()
@@ -75,6 +81,7 @@ int train_with(const Command& c, const data::Dataset& d) {
                                           {"best_epoch", std::to_string(best->epoch)},
                                           {"validation_loss", fixed(best->validation_loss, 6)},
                                           {"validation_auc", fixed(best->validation_auc, 6)},
+                                          {"regression_weight", fixed(o.regression_weight.value_or(Setup::regression_weight), 6)},
                                           {"seed", std::to_string(o.seed)},
                                           {"threads", std::to_string(o.threads)},
                                           {"lmp_version", std::string(version_string)}};
@@ -124,6 +131,14 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
     bins.push_back({{"lower", b.lower}, {"upper", b.upper}, {"count", b.count}, {"mean_predicted", b.mean_predicted},
                     {"observed", b.observed}});
   }
+  // Durations in 1 s bins of prediction (the paper's plots), distances in 1 cm bins.
+  const bool rover = d.manifest.setup == "rover";
+  const double regression_bin = rover ? 1.0 : 0.01;
+  nlohmann::json regression_bins = nlohmann::json::array();
+  for (const auto& b : binned_regression(predicted, truth, regression_bin)) {
+    regression_bins.push_back({{"lower", b.lower}, {"upper", b.upper}, {"count", b.count},
+                               {"mean_predicted", b.mean_predicted}, {"mean_true", b.mean_true}, {"sd_true", b.sd_true}});
+  }
   const double auc = roc_auc(scores, labels);
   const double ece = expected_calibration_error(table);
   std::size_t positives = 0;
@@ -142,16 +157,17 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
                               {"precision", pr.precision},
                               {"recall", pr.recall},
                               {"regression_mae", labelled ? abs_error / double(labelled) : 0.0},
-                              {"regression_labelled", labelled}};
+                              {"regression_labelled", labelled},
+                              {"regression_bin_width", regression_bin},
+                              {"regression_bins", regression_bins}};
   write_json(c.text("out"), report);
   if (c.is_set("pictures")) {
     const std::filesystem::path dir = c.text("pictures");
     std::filesystem::create_directories(dir);
     write_png(dir / "roc.png", roc_picture(scores, labels));
     write_png(dir / "calibration.png", calibration_picture(table));
-    const bool rover = d.manifest.setup == "rover";
     if (!predicted.empty()) {
-      write_png(dir / "regression.png", regression_picture(predicted, truth, rover ? 1.0 : 0.01,
+      write_png(dir / "regression.png", regression_picture(predicted, truth, regression_bin,
                                                            rover ? "DURATION (S)" : "DISTANCE TRAVELLED (M)"));
     }
     std::cout << "wrote " << dir.string() << "/{roc,calibration,regression}.png\n";
@@ -177,6 +193,7 @@ Command train_command() {
       .option("batch", "B", "mini-batch size", "64")
       .option("lr", "LR", "Adam learning rate", "0.001")
       .option("patience", "P", "epochs without a better validation loss before stopping", "4")
+      .option("regression-weight", "W", "weight of the regression's squared error (default: 0.25 rover, 1 diffdrive)")
       .option("seed", "S", "random seed (initialisation, shuffling, dropout)", "0")
       .option("threads", "T", "worker threads", "1");
   return c;

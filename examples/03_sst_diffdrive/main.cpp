@@ -3,8 +3,8 @@
 
 // SST over SE(2) with the Mighty Thymio network of Guzzi et al. 2020: a differential-drive robot
 // plans through the door of a 5 m x 5 m room with unicycle controls held 1 s, keeping edges the
-// network deems safe (p > 0.98). Without trained weights (--weights) the network is freshly
-// initialised, so its estimates mean nothing yet; the planning machinery is the same.
+// network deems safe (p > 0.98). Pass the shipped model, models/diffdrive.safetensors; without
+// weights the network is freshly initialised, and its estimates mean nothing.
 //
 //   lmp_example_sst_diffdrive [SECONDS [WEIGHTS.safetensors]]
 #include <lmp/cost/edge_costs.hpp>

@@ -3,8 +3,9 @@
 
 // RRT* over the plane with the rover's network on a procedurally generated rough terrain, as
 // in Guzzi et al. 2020 (Sec. V-A): the heading stays fixed, every motion goes to a target
-// 0.15-0.5 m away, and the path minimises the survival risk. Without trained weights
-// (--weights) the network is freshly initialised, so its estimates mean nothing yet.
+// 0.15-0.5 m away, and the path minimises the survival risk. Pass the shipped model,
+// models/rover.safetensors; without weights the network is freshly initialised, and its
+// estimates mean nothing.
 //
 //   lmp_example_rrt_star_rover [SECONDS [WEIGHTS.safetensors]]
 #include <lmp/cost/edge_costs.hpp>
@@ -35,7 +36,7 @@ int main(int argc, char** argv) try {
               "range %.2f, tau %.2f, %s weights, %.1f s\n", Setup::range, Setup::tau, argc > 2 ? "trained" : "untrained",
               seconds);
   auto map = std::make_shared<const lmp::Heightmap>(
-      lmp::generate_terrain({.family = lmp::TerrainFamily::bumps, .size = 10, .cells = 500, .max_height = 0.5, .seed = 3}));
+      lmp::generate_terrain({.family = lmp::TerrainFamily::bumps, .size = 10, .cells = 500, .max_height = 0.1, .seed = 3}));
   const Setup::Model model(net, map, Setup::geometry, {.heading = 0.0});
   Planner planner(Setup::Space(lmp::Box<double, 2>({0.5, 0.5}, {9.5, 9.5})), model, {},
                   {.range = Setup::range, .tau = Setup::tau, .seed = 1, .budget = {.max_wall_seconds = seconds}});

@@ -70,3 +70,25 @@ TEST_CASE("precision and recall at a threshold, counted by hand") {
   CHECK(r.precision == doctest::Approx(0.5));
   CHECK(r.recall == doctest::Approx(1.0 / 3));
 }
+
+TEST_CASE("binned regression: counts, means and standard deviations per bin of prediction, by hand") {
+  // Bin width 1: predictions 0.2, 0.7 -> [0, 1); 1.5 -> [1, 2); none in [2, 3); 3.9 -> [3, 4);
+  // a negative prediction joins the first bin.
+  const std::vector<double> predicted{0.2, 0.7, 1.5, 3.9, -0.5};
+  const std::vector<double> truth{1.0, 3.0, 2.0, 4.0, 2.0};
+  const auto table = lmp::binned_regression(predicted, truth, 1.0);
+  REQUIRE(table.size() == 4);
+  CHECK(table[0].count == 3);
+  CHECK(table[0].mean_true == doctest::Approx(2.0));
+  CHECK(table[0].sd_true == doctest::Approx(std::sqrt(2.0 / 3.0)));  // population sd of 1, 3, 2
+  CHECK(table[0].mean_predicted == doctest::Approx(0.4 / 3));
+  CHECK(table[1].count == 1);
+  CHECK(table[1].sd_true == 0.0);
+  CHECK(table[2].count == 0);
+  CHECK(table[3].lower == 3.0);
+  CHECK(table[3].upper == 4.0);
+  CHECK(table[3].mean_true == 4.0);
+  CHECK_THROWS_AS(lmp::binned_regression({1.0}, {}, 1.0), lmp::Error);
+  CHECK_THROWS_AS(lmp::binned_regression({1.0}, {1.0}, 0.0), lmp::Error);
+  CHECK_THROWS_AS(lmp::binned_regression({std::nan("")}, {1.0}, 1.0), lmp::Error);
+}

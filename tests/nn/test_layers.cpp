@@ -176,6 +176,12 @@ TEST_CASE("every layer's backward pass matches central finite differences") {
   check_gradients<nn::Linear<5, 3>>(1);
   check_gradients<nn::Conv2d<nn::Shape<2, 7, 6>, 3, 3>>(2);
   check_gradients<nn::Conv2d<nn::Shape<3, 9, 8>, 2, 2, 2>>(3);
+  // The direct stride-1 kernels: runs of 8 pixels with a scalar tail, blocks of the transposed
+  // forward kernel, a 1 x 1 output, a 1 x 1 kernel.
+  check_gradients<nn::Conv2d<nn::Shape<3, 12, 11>, 8, 3>>(10);
+  check_gradients<nn::Conv2d<nn::Shape<2, 20, 19>, 6, 2>>(11);
+  check_gradients<nn::Conv2d<nn::Shape<2, 3, 3>, 2, 3>>(12);
+  check_gradients<nn::Conv2d<nn::Shape<3, 4, 5>, 2, 1>>(13);
   check_gradients<nn::MaxPool2d<nn::Shape<2, 7, 6>, 2, 2>>(4);
   check_gradients<nn::MaxPool2d<nn::Shape<1, 7, 7>, 3, 2>>(5);
   check_gradients<nn::Relu<nn::Shape<3, 4, 5>>>(6);

@@ -80,17 +80,24 @@ TEST_CASE("training loss: its gradient matches central finite differences (doubl
   task.samples[2].has_regression = false;  // a failed motion without a label
   Net net;
   lmp::nn::initialise(net, 2);
-  nn::Trainer<Net> trainer(net, {}, 2);
-  trainer.loss_and_gradient(task.samples, false);
-  const std::vector<double> gradient(trainer.gradient().begin(), trainer.gradient().end());
-  lmp::Rng rng(3);
-  const auto loss = [&] { return trainer.evaluate(task.samples).total(); };
-  for (int k = 0; k < 60; ++k) {
-    const std::size_t i = lmp::uniform_index(rng, Net::parameter_count);
-    CAPTURE(i);
-    const double numeric = lmp::test::central_difference(net.parameters()[i], loss);
-    CHECK(gradient[i] == doctest::Approx(numeric).epsilon(1e-5).scale(1e-3));
+  for (const double weight : {1.0, 0.25}) {  // the paper's 1:1, and the rover's weight of durations
+    CAPTURE(weight);
+    nn::Trainer<Net> trainer(net, {}, 2, 0, weight);
+    trainer.loss_and_gradient(task.samples, false);
+    const std::vector<double> gradient(trainer.gradient().begin(), trainer.gradient().end());
+    lmp::Rng rng(3);
+    const auto loss = [&] { return trainer.evaluate(task.samples).total(); };
+    const auto terms = trainer.evaluate(task.samples);
+    CHECK(terms.total() == doctest::Approx(terms.cross_entropy + weight * terms.squared_error));
+    for (int k = 0; k < 60; ++k) {
+      const std::size_t i = lmp::uniform_index(rng, Net::parameter_count);
+      CAPTURE(i);
+      const double numeric = lmp::test::central_difference(net.parameters()[i], loss);
+      CHECK(gradient[i] == doctest::Approx(numeric).epsilon(1e-5).scale(1e-3));
+    }
   }
+  CHECK_THROWS_AS(nn::Trainer<Net>(net, {}, 1, 0, -1.0), std::invalid_argument);
+  CHECK_THROWS_AS(nn::Trainer<Net>(net, {}, 1, 0, std::nan("")), std::invalid_argument);
 }
 
 TEST_CASE("training: the Thymio network learns a synthetic task to AUC >= 0.95, deterministically") {

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <numeric>
+#include <optional>
 #include <vector>
 
 #include <lmp/data/dataset.hpp>
@@ -95,6 +96,7 @@ struct FitOptions {
   std::uint64_t seed = 0;
   int threads = 1;
   int patience = 4;  ///< epochs without a better validation loss before stopping early
+  std::optional<double> regression_weight;  ///< of the squared error in the loss; default: the setup's
 };
 
 /// What one epoch did.
@@ -106,11 +108,13 @@ struct EpochReport {
   double seconds = 0;
 };
 
-/// The network's loss and success scores on records `ids`, in blocks (no dropout, no change).
+/// The network's loss (with the given weight of the regression) and success scores on records
+/// `ids`, in blocks (no dropout, no change).
 template <class Setup>
 std::pair<double, std::vector<double>> score(typename Setup::Net& net, const TrainingSet<Setup>& set,
-                                             std::span<const std::size_t> ids, int threads) {
-  nn::Trainer<typename Setup::Net> evaluator(net, {}, threads);
+                                             std::span<const std::size_t> ids, int threads,
+                                             double regression_weight = Setup::regression_weight) {
+  nn::Trainer<typename Setup::Net> evaluator(net, {}, threads, 0, regression_weight);
   std::vector<float> patches;
   std::vector<nn::TrainingSample<typename Setup::Net>> samples;
   typename Setup::Net::Workspace ws;
@@ -126,6 +130,20 @@ std::pair<double, std::vector<double>> score(typename Setup::Net& net, const Tra
   return {ids.empty() ? 0.0 : loss / double(ids.size()), scores};
 }
 
+/// Sets the regression output's bias to the mean label of records `ids`, so that training
+/// starts from the best constant prediction instead of spending its first epochs moving a
+/// bias by Adam's small steps (durations average 4 s).
+template <class Setup>
+void start_regression_at_mean(typename Setup::Net& net, const TrainingSet<Setup>& set, std::span<const std::size_t> ids) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (const std::size_t i : ids) {
+    const MotionRecord& r = set.dataset().motions[i];
+    if (SetupInputs<Setup>::has_regression(r)) sum += r.regression, ++n;
+  }
+  if (n > 0) net.parameters().back() = float(sum / double(n));  // the last bias: the regression output's
+}
+
 /// Trains `net` from He initialisation on the training terrains with Adam, shuffling every
 /// epoch, and keeps the parameters of the epoch with the lowest validation loss (early stopping
 /// after `patience` epochs without improvement). Deterministic for a seed and thread count.
@@ -137,11 +155,17 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
   if (o.epochs < 1 || o.batch < 1 || !(o.learning_rate > 0) || o.threads < 1 || o.patience < 1) {
     throw Error("training: epochs, batch, learning rate, threads and patience must be positive");
   }
+  const double regression_weight = o.regression_weight.value_or(Setup::regression_weight);
+  if (!(regression_weight >= 0) || !std::isfinite(regression_weight)) {
+    throw Error("training: the regression weight must be finite and not negative");
+  }
   auto train = set.split(Split::train);
   const auto validation = set.split(Split::validation);
   if (train.empty() || validation.empty()) throw Error("training: the dataset needs train and validation terrains");
   nn::initialise(net, o.seed);
-  nn::Trainer<typename Setup::Net> trainer(net, {.learning_rate = o.learning_rate}, o.threads, o.seed);
+  start_regression_at_mean(net, set, train);
+  nn::Trainer<typename Setup::Net> trainer(net, {.learning_rate = o.learning_rate}, o.threads, o.seed,
+                                           regression_weight);
   Rng rng(o.seed ^ 0x5eed);
   std::vector<float> patches;
   std::vector<nn::TrainingSample<typename Setup::Net>> batch;
@@ -159,7 +183,7 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
       loss += trainer.step(batch).total() * double(ids.size());
       if (on_batch) on_batch(start + ids.size(), train.size());
     }
-    const auto [validation_loss, scores] = score<Setup>(net, set, validation, o.threads);
+    const auto [validation_loss, scores] = score<Setup>(net, set, validation, o.threads, regression_weight);
     std::vector<bool> labels;
     for (const std::size_t i : validation) labels.push_back(set.dataset().motions[i].success);
     const EpochReport r{epoch, loss / double(train.size()), validation_loss, roc_auc(scores, labels),

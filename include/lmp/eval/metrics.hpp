@@ -106,4 +106,45 @@ PrecisionRecall precision_recall(const Scores& scores, const Labels& labels, dou
   return r;
 }
 
+/// One bin of a regression table: predictions in [lower, upper), with the mean and standard
+/// deviation of the true values there (the paper's duration plots).
+struct RegressionBin {
+  double lower = 0, upper = 0;
+  std::size_t count = 0;
+  double mean_predicted = 0, mean_true = 0, sd_true = 0;
+};
+
+/// The true values binned by prediction in bins of `width` from 0 (negative predictions fall in
+/// the first bin), up to the bin of the largest prediction. 	hrows lmp::Error for mismatched
+/// lengths, a non-finite value or a non-positive width.
+inline std::vector<RegressionBin> binned_regression(const std::vector<double>& predicted, const std::vector<double>& truth,
+                                                    double width) {
+  if (predicted.size() != truth.size()) throw Error("binned_regression: predictions and truths differ in length");
+  if (!(width > 0) || !std::isfinite(width)) throw Error("binned_regression: the bin width must be positive");
+  double top = 0;
+  for (std::size_t i = 0; i < predicted.size(); ++i) {
+    if (!std::isfinite(predicted[i]) || !std::isfinite(truth[i])) throw Error("binned_regression: a value is not finite");
+    top = std::max(top, predicted[i]);
+  }
+  std::vector<RegressionBin> table(std::size_t(top / width) + 1);
+  std::vector<double> squares(table.size());
+  for (std::size_t b = 0; b < table.size(); ++b) table[b].lower = double(b) * width, table[b].upper = double(b + 1) * width;
+  for (std::size_t i = 0; i < predicted.size(); ++i) {
+    const auto b = std::min(table.size() - 1, std::size_t(std::max(0.0, predicted[i]) / width));
+    ++table[b].count;
+    table[b].mean_predicted += predicted[i];
+    table[b].mean_true += truth[i];
+    squares[b] += truth[i] * truth[i];
+  }
+  for (std::size_t b = 0; b < table.size(); ++b) {
+    auto& bin = table[b];
+    if (!bin.count) continue;
+    const double n = double(bin.count);
+    bin.mean_predicted /= n;
+    bin.mean_true /= n;
+    bin.sd_true = std::sqrt(std::max(0.0, squares[b] / n - bin.mean_true * bin.mean_true));
+  }
+  return table;
+}
+
 }  // namespace lmp

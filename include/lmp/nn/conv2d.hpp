@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <type_traits>
 #include <vector>
 
 #include <lmp/nn/concepts.hpp>
@@ -17,8 +18,9 @@ namespace lmp::nn {
 /// input's full width W (the last K - 1 columns are discarded) makes the input offset of each
 /// kernel tap the same for all pixels, so each tap is one multiply-add of a contiguous run of
 /// input into a register block of output channels x pixels, with no unfolding and no packing.
-/// Other strides unfold the input (im2col) and multiply by the weight matrix. Backward always
-/// uses the unfolding.
+/// Backward, stride 1, is direct too: shifted dot products for the weights, and the forward
+/// kernel of the transposed convolution for the input. Other strides unfold the input (im2col)
+/// and multiply by the weight matrix, both ways.
 template <class InShape, int OutChannels, int K, int S = 1>
 struct Conv2d {
   static_assert(K >= 1 && S >= 1, "nn::Conv2d: kernel and stride must be positive");
@@ -171,11 +173,80 @@ struct Conv2d {
 
   template <class T>
   static void backward(const T* params, const T* in, const T*, const T* grad_out, T* grad_in, T* grad_params, T*) {
+    Eigen::Map<Eigen::Matrix<T, OutChannels, 1>>(grad_params + weight_count) +=
+        Eigen::Map<const Matrix<T>>(grad_out, OutChannels, pixels).rowwise().sum();
+    if constexpr (S == 1) {
+      direct_weight_gradient(in, grad_out, grad_params);
+      if (grad_in) direct_input_gradient(params, grad_out, grad_in);
+    } else {
+      unfolded_backward(params, in, grad_out, grad_in, grad_params);
+    }
+  }
+
+  /// Stride 1: the weight gradient of tap (ky, kx) is the dot product of an output-gradient
+  /// plane with the input plane shifted by the tap. Laid out at the input's width (zeros in the
+  /// discarded columns), as the forward pass's wide rows, every tap is one constant offset: a
+  /// dot product of two contiguous runs.
+  template <class T>
+  static void direct_weight_gradient(const T* in, const T* grad_out, T* grad_params) {
+    constexpr int W = InShape::width;
+    constexpr int plane = InShape::height * W;
+    thread_local std::vector<T> wide;  // per thread, so that inference workspaces stay small
+    wide.assign(std::size_t(OutChannels) * wide_pixels, T(0));
+    for (int o = 0; o < OutChannels; ++o) {
+      for (int y = 0; y < out_height; ++y) {
+        std::copy_n(grad_out + (std::size_t(o) * out_height + y) * out_width, out_width,
+                    wide.data() + std::size_t(o) * wide_pixels + std::size_t(y) * W);
+      }
+    }
+    using Run = Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, 1>>;
+    for (int o = 0; o < OutChannels; ++o) {
+      const Run g(wide.data() + std::size_t(o) * wide_pixels, safe_end);  // no tap reads past the plane
+      for (int c = 0; c < in_channels; ++c) {
+        const T* x = in + std::size_t(c) * plane;
+        T* dw = grad_params + (std::size_t(o) * in_channels + std::size_t(c)) * K * K;
+        for (int ky = 0; ky < K; ++ky) {
+          for (int kx = 0; kx < K; ++kx) dw[ky * K + kx] += g.dot(Run(x + ky * W + kx, safe_end));
+        }
+      }
+    }
+  }
+
+  /// Stride 1: the input gradient is the "full" correlation of the output gradient with the
+  /// kernels rotated by 180 degrees and their channels swapped, that is the valid convolution of
+  /// the output gradient padded by K - 1 zeros on every side: the forward kernel of that layer.
+  template <class T>
+  static void direct_input_gradient(const T* params, const T* grad_out, T* grad_in) {
+    constexpr int padded_height = out_height + 2 * (K - 1), padded_width = out_width + 2 * (K - 1);
+    using Transposed = Conv2d<Shape<OutChannels, padded_height, padded_width>, in_channels, K>;
+    static_assert(std::is_same_v<typename Transposed::Out, InShape>);
+    thread_local std::vector<T> padded, rotated;
+    padded.assign(Transposed::In::size, T(0));
+    for (int o = 0; o < OutChannels; ++o) {
+      for (int y = 0; y < out_height; ++y) {
+        std::copy_n(grad_out + (std::size_t(o) * out_height + y) * out_width, out_width,
+                    padded.data() + (std::size_t(o) * padded_height + y + K - 1) * padded_width + K - 1);
+      }
+    }
+    rotated.assign(Transposed::parameter_count, T(0));  // biases zero
+    for (int c = 0; c < in_channels; ++c) {
+      for (int o = 0; o < OutChannels; ++o) {
+        for (int t = 0; t < K * K; ++t) {
+          rotated[(std::size_t(c) * OutChannels + o) * K * K + t] =
+              params[(std::size_t(o) * in_channels + c) * K * K + (K * K - 1 - t)];
+        }
+      }
+    }
+    Transposed::direct(rotated.data(), padded.data(), grad_in);
+  }
+
+  /// Other strides: unfold the input (im2col), multiply, and fold the input gradient back.
+  template <class T>
+  static void unfolded_backward(const T* params, const T* in, const T* grad_out, T* grad_in, T* grad_params) {
     const Eigen::Map<const Matrix<T>> g(grad_out, OutChannels, pixels);
     Matrix<T> unfolded(patch, pixels);
     unfold(in, unfolded.data());
     Eigen::Map<Matrix<T>>(grad_params, OutChannels, patch).noalias() += g * unfolded.transpose();
-    Eigen::Map<Eigen::Matrix<T, OutChannels, 1>>(grad_params + weight_count) += g.rowwise().sum();
     if (!grad_in) return;
     // The gradient of the unfolded input, folded back (col2im) by summing overlaps.
     Matrix<T> grad_cols = Eigen::Map<const Matrix<T>>(params, OutChannels, patch).transpose() * g;

@@ -29,13 +29,15 @@ struct TrainingSample {
 };
 
 /// The loss over a batch of N samples, of which M have a regression label:
-///   (1/N) sum cross-entropy(logits, success ? 0 : 1) + (1/M) sum over labelled (y_hat - y)^2,
+///   (1/N) sum cross-entropy(logits, success ? 0 : 1) + w (1/M) sum over labelled (y_hat - y)^2,
 /// cross-entropy on the two-way softmax plus the masked mean squared error (Guzzi et al. 2020:
-/// weights 1:1; failed motions carry no duration).
+/// w = 1; failed motions carry no duration). A label measured in large units (durations of
+/// several seconds) needs a smaller w, or its error swamps the classification.
 struct LossTerms {
   double cross_entropy = 0;  ///< mean over the batch
   double squared_error = 0;  ///< mean over the labelled samples (0 if none)
-  [[nodiscard]] double total() const { return cross_entropy + squared_error; }
+  double regression_weight = 1;
+  [[nodiscard]] double total() const { return cross_entropy + regression_weight * squared_error; }
 };
 
 /// Trains a local-motion network with Adam on mini-batches, data-parallel over threads.
@@ -49,9 +51,12 @@ class Trainer {
   using T = typename Net::Scalar;
   using Sample = TrainingSample<Net>;
 
-  Trainer(Net& net, AdamParams adam = {}, int threads = 1, std::uint64_t seed = 0)
-      : net_(net), adam_(Net::parameter_count, adam), seed_(seed) {
+  Trainer(Net& net, AdamParams adam = {}, int threads = 1, std::uint64_t seed = 0, double regression_weight = 1)
+      : net_(net), adam_(Net::parameter_count, adam), seed_(seed), regression_weight_(regression_weight) {
     if (threads < 1) throw std::invalid_argument("Trainer: the thread count must be at least 1");
+    if (!(regression_weight >= 0) || !std::isfinite(regression_weight)) {
+      throw std::invalid_argument("Trainer: the regression weight must be finite and not negative");
+    }
     workers_.resize(std::size_t(threads));
   }
 
@@ -117,7 +122,7 @@ class Trainer {
         if (s.has_regression) {
           const double e = double(out[2]) - double(s.regression);
           worker.squared_error += e * e;
-          grad[2] = T(2 * e / m);
+          grad[2] = T(regression_weight_ * 2 * e / m);
         }
         if (with_gradient) net_.backward(s.patch, grad, worker.ws, worker.gradient);
       }
@@ -130,7 +135,7 @@ class Trainer {
       work(0);
       for (auto& t : pool) t.join();
     }
-    LossTerms loss;
+    LossTerms loss{.regression_weight = regression_weight_};
     for (const Worker& w : workers_) {
       loss.cross_entropy += w.cross_entropy / n;
       loss.squared_error += w.squared_error / m;
@@ -141,6 +146,7 @@ class Trainer {
   Net& net_;
   Adam adam_;
   std::uint64_t seed_;
+  double regression_weight_;
   long steps_ = 0;
   std::vector<Worker> workers_;
 };

@@ -78,18 +78,11 @@ inline Image regression_picture(const std::vector<double>& predicted, const std:
   chart.line(0, 0, hi, hi, {0.6, 0.6, 0.6}, 1);
   const std::size_t stride = std::max<std::size_t>(1, predicted.size() / 3000);
   for (std::size_t i = 0; i < predicted.size(); i += stride) chart.point(predicted[i], truth[i], 1.5, {0.1, 0.3, 0.8}, 0.3);
-  const auto bins = std::size_t(std::ceil(hi / bin));
-  std::vector<double> sum(bins), sum2(bins), count(bins);
-  for (std::size_t i = 0; i < predicted.size(); ++i) {
-    const auto k = std::min(bins - 1, std::size_t(std::max(0.0, predicted[i]) / bin));
-    sum[k] += truth[i], sum2[k] += truth[i] * truth[i], ++count[k];
-  }
-  for (std::size_t k = 0; k < bins; ++k) {
-    if (count[k] < 5) continue;
-    const double mean = sum[k] / count[k], sd = std::sqrt(std::max(0.0, sum2[k] / count[k] - mean * mean));
-    const double centre = (double(k) + 0.5) * bin;
-    chart.line(centre, mean - sd, centre, mean + sd, {0.85, 0.3, 0.1}, 2);
-    chart.point(centre, mean, 4, {0.85, 0.3, 0.1});
+  for (const auto& b : binned_regression(predicted, truth, bin)) {
+    if (b.count < 5) continue;
+    const double centre = 0.5 * (b.lower + b.upper);
+    chart.line(centre, b.mean_true - b.sd_true, centre, b.mean_true + b.sd_true, {0.85, 0.3, 0.1}, 2);
+    chart.point(centre, b.mean_true, 4, {0.85, 0.3, 0.1});
   }
   return chart.image();
 }
