@@ -23,4 +23,10 @@ int run_eval(const Command& c);
 Command weights_command();
 int run_weights(const Command& c);
 
+Command execute_command();
+int run_execute(const Command& c);
+
+Command experiment_command();
+int run_experiment(const Command& c);
+
 }  // namespace lmp::cli

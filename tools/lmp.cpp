@@ -3,6 +3,7 @@
 
 // The lmp command line: one sub-command per job of the pipeline.
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <functional>
@@ -177,7 +178,8 @@ const std::vector<Entry>& commands() {
       {terrain_command, run_terrain}, {picture_command, run_picture},      {predict_command, run_predict},
       {lmp::cli::collect_command, lmp::cli::run_collect}, {lmp::cli::plan_command, lmp::cli::run_plan},
       {lmp::cli::train_command, lmp::cli::run_train},     {lmp::cli::eval_command, lmp::cli::run_eval},
-      {lmp::cli::weights_command, lmp::cli::run_weights}};
+      {lmp::cli::weights_command, lmp::cli::run_weights}, {lmp::cli::execute_command, lmp::cli::run_execute},
+      {lmp::cli::experiment_command, lmp::cli::run_experiment}};
   return list;
 }
 
@@ -187,10 +189,10 @@ void print_usage(std::ostream& out) {
   for (const auto& e : commands()) {
     const Command c = e.make();
     std::string name = "  " + c.name();
-    name.resize(14, ' ');
+    name.resize(20, ' ');
     out << name << c.summary().substr(0, c.summary().find('\n')) << "\n";
   }
-  out << "  version     prints the version\n";
+  out << "  version           prints the version\n";
 }
 
 }  // namespace
@@ -207,8 +209,13 @@ int main(int argc, char** argv) {
   }
   for (const auto& e : commands()) {
     Command c = e.make();
-    if (c.name() != args[0]) continue;
-    const std::vector<std::string> rest(args.begin() + 1, args.end());
+    // A name of several words ("experiment paths") takes as many arguments.
+    const auto words = std::size_t(std::count(c.name().begin(), c.name().end(), ' ')) + 1;
+    if (args.size() < words) continue;
+    std::string name = args[0];
+    for (std::size_t k = 1; k < words; ++k) name += " " + args[k];
+    if (c.name() != name) continue;
+    const std::vector<std::string> rest(args.begin() + std::ptrdiff_t(words), args.end());
     for (const auto& a : rest) {
       if (a == "--help" || a == "-h") {
         std::cout << c.help();
@@ -224,6 +231,13 @@ int main(int argc, char** argv) {
     } catch (const std::exception& error) {
       std::cerr << "error: lmp " << c.name() << ": " << error.what() << "\n";
       return 1;
+    }
+  }
+  for (const auto& e : commands()) {  // the first word of a longer name: say what may follow
+    const std::string name = e.make().name();
+    if (name.rfind(args[0] + " ", 0) == 0) {
+      std::cerr << "error: lmp " << args[0] << " needs what to run after it, e.g. 'lmp " << name << "'\n";
+      return 2;
     }
   }
   std::cerr << "error: unknown command '" << args[0] << "'; run 'lmp --help' for the list\n";

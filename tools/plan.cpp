@@ -109,7 +109,15 @@ int plan_rover(const Command& c, std::shared_ptr<const Heightmap> map, const Que
   using Setup = RoverSetup;
   const double range = c.positive("range");
   const Setup::Model model(load_network<Setup::Net>(c), map, Setup::geometry, {.heading = q.start.theta});
-  const Setup::Space space(Box<double, 2>(map->origin(), map->origin() + map->extent()));
+  const Eigen::Vector2d margin = Eigen::Vector2d::Constant(Setup::map_margin);
+  const Box<double, 2> inside(map->origin() + margin, map->origin() + map->extent() - margin);
+  for (const auto& [p, what] : {std::pair{q.start.position(), "start"}, std::pair{q.goal.position(), "goal"}}) {
+    if (!inside.contains(p)) {
+      c.fail(std::string("the rover's ") + what + " lies within " + std::to_string(Setup::map_margin) +
+             " m of the map's edge, where its model has no data: move it inside");
+    }
+  }
+  const Setup::Space space(inside);
   const Goal<Eigen::Vector2d> goal{q.goal.position(), q.tolerance};
   const auto pose = [&](const Eigen::Vector2d& p) { return Pose2<double>{p.x(), p.y(), q.start.theta}; };
   const std::string planner = c.is_set("planner") ? c.text("planner") : "rrtstar";
@@ -150,7 +158,7 @@ Command plan_command() {
   c.required("setup", "rover|diffdrive", "robot and model setup")
       .required("map", "FILE.{png,npy}", "heightmap")
       .required("resolution", "M", "metres per cell of the heightmap")
-      .option("z-scale", "M", "PNG only: metres at the largest grey value", "1")
+      .option("height-scale", "M", "PNG only: metres at the largest grey value", "1")
       .required("weights", "W.safetensors", "network weights for the setup (lmp weights writes untrained ones)")
       .required("start", "x,y,theta", "start pose (metres, radians)")
       .required("goal", "x,y[,theta]", "goal position, and heading for diffdrive")
@@ -172,7 +180,7 @@ int run_plan(const Command& c) {
   if (setup != "rover" && setup != "diffdrive") c.fail("--setup must be rover or diffdrive, got '" + setup + "'");
   const bool rover = setup == "rover";
   auto map = std::make_shared<const Heightmap>(
-      read_heightmap(c.text("map"), {.resolution = c.positive("resolution"), .height_scale = c.positive("z-scale")}));
+      read_heightmap(c.text("map"), {.resolution = c.positive("resolution"), .height_scale = c.positive("height-scale")}));
   Query q;
   const auto start = numbers(c, "start", 3, 3);
   const auto goal = numbers(c, "goal", 2, 3);

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <vector>
 
 #include <lmp/sim/diffdrive.hpp>
 #include <lmp/terrain/obstacle_maps.hpp>
@@ -65,6 +66,32 @@ TEST_CASE("diffdrive sim: driving at a wall stops at the analytic contact time")
   const auto back = sim.simulate(o.end, {-0.08, 0.3}, 1.0);
   CHECK(back.success);
   CHECK(back.distance == doctest::Approx(0.08));
+}
+
+TEST_CASE("diffdrive execution: a plan's controls run until the first contact, where the wall is") {
+  const auto map = flat_with({{1.0, 5.0, 0, 5, 0.1}});
+  const lmp::sim::DiffDriveSimulator sim(map);
+  // Straight at 8 cm/s from 30.5 cm before the front touches: three motions of 8 cm succeed,
+  // the fourth touches after 0.8125 s, and the fifth never runs.
+  const Pose2<double> q{1.0 - 0.055 - 0.305, 2.5, 0};
+  const std::vector<Twist> controls(5, Twist{0.08, 0});
+  const auto run = lmp::sim::execute_controls(sim, q, controls, 1.0);
+  CHECK(run.planned == 5);
+  REQUIRE(run.segments.size() == 4);
+  for (int k = 0; k < 3; ++k) {
+    CHECK(run.segments[std::size_t(k)].success);
+    CHECK(run.segments[std::size_t(k)].end.x == doctest::Approx(q.x + 0.08 * (k + 1)));
+  }
+  CHECK_FALSE(run.segments[3].success);
+  CHECK(run.segments[3].failure == lmp::data::Failure::contact);
+  CHECK(run.segments[3].duration == doctest::Approx(0.8125).epsilon(0.02));
+  CHECK_FALSE(run.success());
+  CHECK(run.duration() == doctest::Approx(3.8125).epsilon(0.01));
+  // Backing away all the way succeeds; a start inside the wall fails its first motion at once.
+  CHECK(lmp::sim::execute_controls(sim, q, std::vector<Twist>(3, Twist{-0.08, 0}), 1.0).success());
+  const auto inside = lmp::sim::execute_controls(sim, {1.2, 2.5, 0}, controls, 1.0);
+  REQUIRE(inside.segments.size() == 1);
+  CHECK(inside.segments[0].duration == 0);
 }
 
 TEST_CASE("diffdrive sim: the arm on the right passes over low obstacles, not over tall ones") {

@@ -105,8 +105,8 @@ expect_success "weights rover" "$lmp" weights --setup rover --seed 1 --out "$dir
 expect_success "weights diffdrive" "$lmp" weights --setup diffdrive --seed 1 --out "$dir/dd.safetensors"
 "$lmp" terrain --family steps --seed 2 --size 4 --cells 200 --max-height 0.3 --out "$dir/map.png" >/dev/null
 plan_rover() {  # extra options override nothing: bad ones come last and win
-  "$lmp" plan --setup rover --map "$dir/map.png" --resolution 0.02 --z-scale 0.3 --weights "$dir/rover.safetensors" \
-    --start 0.5,0.5,0 --goal 3,3 --time 0.3 --out "$dir/plan.json" "$@"
+  "$lmp" plan --setup rover --map "$dir/map.png" --resolution 0.02 --height-scale 0.3 --weights "$dir/rover.safetensors" \
+    --start 0.8,0.8,0 --goal 3,3 --time 0.3 --out "$dir/plan.json" "$@"
 }
 plan_rover --picture "$dir/plan.png" >"$dir/out" 2>"$dir/err"
 code=$?
@@ -157,6 +157,53 @@ expect_error "plan: truncated weights" "truncated.safetensors" plan_rover --weig
 expect_error "plan: truncated map" "truncated.png: corrupt PNG" plan_rover --map "$dir/truncated.png"
 expect_error "weights: unknown setup" "--setup must be rover or diffdrive" "$lmp" weights --setup tank --out "$dir/w.safetensors"
 cmp -s "$dir/plan.json" "$dir/keep.json" && ok || bad "a failed plan left the existing plan untouched"
+expect_error "plan: start in the rover's margin" "of the map's edge" plan_rover --start 0.3,2,0
+# --- lmp execute and lmp experiment paths -------------------------------------------------
+models=$(cd "$(dirname "$0")/../../models" && pwd)
+expect_success "execute diffdrive, 3 runs" "$lmp" execute --plan "$dir/dd.json" --map "$dir/flat.npy" --resolution 0.00625 \
+  --runs 3 --seed 2 --out "$dir/run.json"
+"$lmp_python" - "$dir/run.json" "$dir/dd.json" <<'PY' && ok || bad "run.json holds 3 runs with a segment per motion that ran"
+import json, sys
+run, plan = (json.load(open(f)) for f in sys.argv[1:])
+assert run["setup"] == "diffdrive" and len(run["runs"]) == 3
+for r in run["runs"]:
+    assert 1 <= len(r["segments"]) <= len(plan["edges"])
+    assert r["success"] == (len(r["segments"]) == len(plan["edges"]) and r["segments"][-1]["success"])
+    assert all(len(s["end"]) == 3 for s in r["segments"])
+assert abs(run["success_rate"] - sum(r["success"] for r in run["runs"]) / 3) < 1e-12
+PY
+execute_dd() { "$lmp" execute --plan "$dir/dd.json" --map "$dir/flat.npy" --resolution 0.00625 --out "$dir/run.json" "$@"; }
+cp "$dir/run.json" "$dir/keep-run.json"
+"$lmp_python" -c 'import json,sys; p=json.load(open(sys.argv[1])); p["solved"]=False; json.dump(p,open(sys.argv[2],"w"))' \
+  "$dir/dd.json" "$dir/unsolved.json"
+expect_error "execute: a plan without a path" "holds no path to run" execute_dd --plan "$dir/unsolved.json"
+"$lmp" terrain --family bumps --size 0.2 --cells 32 --max-height 0.02 --out "$dir/small.npy" >/dev/null
+expect_error "execute: a plan off the map" "was it made on another map" execute_dd --map "$dir/small.npy"
+expect_error "execute: zero runs" "--runs must be in [1, " execute_dd --runs 0
+expect_error "execute: negative noise" "--position-noise and --heading-noise must be" execute_dd --position-noise -1
+expect_error "execute: missing plan" "nowhere.json: cannot open" execute_dd --plan "$dir/nowhere.json"
+cmp -s "$dir/run.json" "$dir/keep-run.json" && ok || bad "a failed execute left the existing runs untouched"
+experiment() {
+  "$lmp" experiment paths --setup rover --map "$dir/map.png" --resolution 0.02 --height-scale 0.3 \
+    --weights "$models/rover.safetensors" --pairs 2 --min-distance 1 --time 0.3 --threads 2 --out "$dir/exp" "$@"
+}
+expect_success "experiment paths, 2 pairs" experiment
+"$lmp_python" - "$dir/exp/experiment.json" <<'PY' && ok || bad "experiment.json holds Table I and the sub-path analysis"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["pairs"] == 2 and len(r["paths"]) == 2
+table = r["table_1"]
+assert table["paths"]["count"] == r["solved"]
+assert table["sub_paths"]["count"] >= table["paths"]["count"]
+assert len(r["sub_path_calibration"]) == 20
+assert sum(b["count"] for b in r["sub_path_calibration"]) == table["sub_paths"]["count"]
+PY
+[[ -s "$dir/exp/subpath-calibration.png" && -s "$dir/exp/paths.png" ]] && ok || bad "experiment wrote its pictures"
+expect_error "experiment: diffdrive" "--setup must be rover" experiment --setup diffdrive
+expect_error "experiment: pairs too far apart" "no start/goal pairs" experiment --min-distance 50
+"$lmp" terrain --family bumps --size 1 --cells 10 --max-height 0.02 --out "$dir/mask.png" >/dev/null
+expect_error "experiment: mask of another size" "they must match" experiment --mask "$dir/mask.png"
+expect_error "experiment: no kind" "needs what to run after it" "$lmp" experiment
 # --- lmp collect ---------------------------------------------------------------------------
 collect() { "$lmp" collect --setup diffdrive --terrains 3 --motions 2500 --chunk 500 --seed 4 "$@"; }
 expect_success "collect, 1 thread" collect --threads 1 --out "$dir/ds1"

@@ -21,6 +21,9 @@ struct RoverSetup {
   static constexpr double range = 0.45;
   static constexpr double tau = 0.5;
   static constexpr double goal_tolerance = 0.3;
+  /// Plans keep this far inside the map: the data never had the rover nearer the edge, and
+  /// patches there would show the unknown beyond it.
+  static constexpr double map_margin = 0.7;
   /// Training: durations (mean 4 s, standard deviation 1.8 s in data/rover) weigh 1/4 in the
   /// loss, about 1/variance, so that their squared error (s^2) does not swamp the cross-entropy.
   static constexpr double regression_weight = 0.25;

@@ -10,6 +10,7 @@
 
 #include <lmp/error.hpp>
 #include <lmp/random.hpp>
+#include <lmp/sim/execution.hpp>
 #include <lmp/space/unicycle.hpp>
 #include <lmp/terrain/heightmap.hpp>
 
@@ -175,6 +176,26 @@ inline std::vector<ControlSegment> collect_segments(const DiffDriveSimulator& si
     }
   }
   return log;
+}
+
+/// Replays a plan's controls, each held `duration` seconds, from `start`, stopping at the first
+/// motion that touches an obstacle (a start that touches one fails its first motion at once).
+inline PlanRun execute_controls(const DiffDriveSimulator& simulator, const Pose2<double>& start,
+                                const std::vector<Twist>& controls, double duration) {
+  PlanRun run;
+  run.planned = controls.size();
+  Pose2<double> q = start;
+  for (const Twist& u : controls) {
+    if (simulator.collides(q)) {
+      run.segments.push_back({false, data::Failure::contact, 0, q});
+      break;
+    }
+    const MotionOutcome o = simulator.simulate(q, u, duration);
+    run.segments.push_back({o.success, o.success ? data::Failure::none : data::Failure::contact, o.contact_time, o.end});
+    if (!o.success) break;
+    q = o.end;
+  }
+  return run;
 }
 
 }  // namespace lmp::sim

@@ -13,9 +13,11 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <lmp/data/dataset.hpp>
 #include <lmp/error.hpp>
+#include <lmp/sim/execution.hpp>
 #include <lmp/space/se2.hpp>
 #include <lmp/terrain/heightmap.hpp>
 
@@ -185,5 +187,21 @@ class RoverSimulator {
   mjData* data_ = nullptr;
   int chassis_ = 0;
 };
+
+/// Runs a plan of waypoints: settles the rover at the first state (its heading), then drives
+/// to each later state's position in turn, stopping at the first motion that fails.
+/// \throws lmp::Error for an empty plan or a start off the map.
+inline PlanRun execute_waypoints(RoverSimulator& simulator, const std::vector<Pose2<double>>& states) {
+  if (states.empty()) throw Error("rover: a plan needs at least its start");
+  PlanRun run;
+  run.planned = states.size() - 1;
+  simulator.settle(states.front());
+  for (std::size_t k = 1; k < states.size(); ++k) {
+    const RoverOutcome o = simulator.drive_to(states[k].position());
+    run.segments.push_back({o.success, o.failure, o.duration, o.end});
+    if (!o.success) break;
+  }
+  return run;
+}
 
 }  // namespace lmp::sim

@@ -1,0 +1,418 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+
+// lmp execute: runs a plan in its setup's simulator; lmp experiment paths: the paper's path
+// experiments (random start/goal pairs planned, executed, and the sub-path analysis).
+
+#include <atomic>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <lmp/cost/edge_costs.hpp>
+#include <lmp/eval/metrics.hpp>
+#include <lmp/eval/subpaths.hpp>
+#include <lmp/io/plan_json.hpp>
+#include <lmp/model/setups.hpp>
+#include <lmp/nn/weights.hpp>
+#include <lmp/planner/rrt_star.hpp>
+#include <lmp/random.hpp>
+#include <lmp/sim/diffdrive.hpp>
+#include <lmp/sim/execution.hpp>
+#include <lmp/terrain/heightmap_io.hpp>
+#include <lmp/viz/eval_plots.hpp>
+#include <lmp/viz/plan_picture.hpp>
+#ifdef LMP_HAVE_MUJOCO
+#include <lmp/sim/rover.hpp>
+#endif
+
+#include "commands.hpp"
+#include "progress.hpp"
+
+namespace lmp::cli {
+namespace {
+
+// How far each run's start is moved from the plan's start, uniformly in each coordinate, so
+// that runs of one plan differ as a real robot's would (defaults per setup).
+struct StartNoise {
+  double position = 0, heading = 0;
+};
+
+Pose2<double> jittered(const Pose2<double>& q, const StartNoise& noise, Rng& rng) {
+  return {q.x + uniform(rng, -noise.position, noise.position), q.y + uniform(rng, -noise.position, noise.position),
+          wrap_angle(q.theta + uniform(rng, -noise.heading, noise.heading))};
+}
+
+#ifdef LMP_HAVE_MUJOCO
+sim::PlanRun run_rover(sim::RoverSimulator& simulator, std::vector<Pose2<double>> states, const StartNoise& noise,
+                       Rng& rng) {
+  states.front() = jittered(states.front(), noise, rng);
+  return sim::execute_waypoints(simulator, states);
+}
+#endif
+
+sim::PlanRun run_diffdrive(const sim::DiffDriveSimulator& simulator, const PlanFile& plan, const StartNoise& noise,
+                           Rng& rng) {
+  std::vector<Twist> controls;
+  for (const auto& e : plan.edges) controls.push_back(*e.control);
+  return sim::execute_controls(simulator, jittered(plan.states.front(), noise, rng), controls, UnicycleLimits{}.duration);
+}
+
+nlohmann::json run_json(const sim::PlanRun& run) {
+  nlohmann::json segments = nlohmann::json::array();
+  for (const auto& s : run.segments) {
+    segments.push_back({{"success", s.success},
+                        {"failure", data::failure_names[std::size_t(s.failure)]},
+                        {"duration", s.duration},
+                        {"end", {s.end.x, s.end.y, s.end.theta}}});
+  }
+  return {{"success", run.success()}, {"duration", run.duration()}, {"segments", segments}};
+}
+
+Heightmap read_map(const Command& c) {
+  return read_heightmap(c.text("map"), {.resolution = c.positive("resolution"), .height_scale = c.positive("height-scale")});
+}
+
+StartNoise start_noise(const Command& c, bool rover) {
+  StartNoise n = rover ? StartNoise{0.02, 0.035} : StartNoise{0.002, 0.0175};
+  if (c.is_set("position-noise")) n.position = c.real("position-noise");
+  if (c.is_set("heading-noise")) n.heading = c.real("heading-noise");
+  if (!(n.position >= 0 && n.heading >= 0 && std::isfinite(n.position + n.heading))) {
+    c.fail("--position-noise and --heading-noise must be finite and not negative");
+  }
+  return n;
+}
+
+[[noreturn]] void no_mujoco(const Command& c) {
+  c.fail("this lmp was built without MuJoCo, which the rover needs: run scripts/setup, then build again");
+}
+
+}  // namespace
+
+Command execute_command() {
+  Command c("execute", "Runs a plan (lmp plan) in its setup's simulator and records, per motion, success,\n"
+                       "failure reason, duration and end pose: the rover (MuJoCo) drives to each waypoint\n"
+                       "in turn from the plan's start; the diffdrive replays the plan's controls. Each run\n"
+                       "starts from the plan's start moved by a little noise, so several runs measure the\n"
+                       "plan's empirical success rate.");
+  c.required("plan", "PLAN.json", "plan to run (lmp plan)")
+      .required("map", "FILE.{png,npy}", "heightmap the plan was made on")
+      .required("resolution", "M", "metres per cell of the heightmap")
+      .option("height-scale", "M", "PNG only: metres at the largest grey value", "1")
+      .option("runs", "N", "runs of the plan", "1")
+      .option("seed", "N", "random seed of the start noise", "0")
+      .option("position-noise", "M", "start position noise, +- metres (default: 0.02 rover, 0.002 diffdrive)")
+      .option("heading-noise", "RAD", "start heading noise, +- radians (default: 0.035 rover, 0.0175 diffdrive)")
+      .required("out", "RUN.json", "runs to write");
+  return c;
+}
+
+int run_execute(const Command& c) {
+  const PlanFile plan = read_plan_json(c.text("plan"));
+  if (!plan.solved || plan.edges.empty()) c.fail(c.text("plan") + " holds no path to run (the planner found none)");
+  const bool rover = plan.setup == "rover";
+  const Heightmap map = read_map(c);
+  for (const auto& q : plan.states) {
+    if (!map.contains(q.x, q.y)) {
+      c.fail("the plan leaves the map " + c.text("map") + " at (" + std::to_string(q.x) + ", " + std::to_string(q.y) +
+             "): was it made on another map or resolution?");
+    }
+  }
+  const std::size_t runs = std::size_t(c.count("runs", 1'000'000));
+  const StartNoise noise = start_noise(c, rover);
+  const std::uint64_t seed = c.seed("seed");
+  double predicted = 1;
+  for (const auto& e : plan.edges) predicted *= e.p_success;
+  nlohmann::json all = nlohmann::json::array();
+  std::size_t successes = 0;
+  ProgressBar bar("runs", runs);
+  std::optional<sim::DiffDriveSimulator> diffdrive;
+  if (!rover) diffdrive.emplace(map);
+#ifdef LMP_HAVE_MUJOCO
+  std::unique_ptr<sim::RoverSimulator> mujoco;
+  if (rover) mujoco = std::make_unique<sim::RoverSimulator>(map);
+#else
+  if (rover) no_mujoco(c);
+#endif
+  for (std::size_t r = 0; r < runs; ++r) {
+    Rng rng(seed ^ (0x9e3779b97f4a7c15ull * (r + 1)));
+    sim::PlanRun run;
+#ifdef LMP_HAVE_MUJOCO
+    if (rover) run = run_rover(*mujoco, plan.states, noise, rng);
+#endif
+    if (!rover) run = run_diffdrive(*diffdrive, plan, noise, rng);
+    successes += run.success();
+    all.push_back(run_json(run));
+    bar.add(1);
+  }
+  bar.finish();
+  const double rate = double(successes) / double(runs);
+  write_json(c.text("out"), {{"plan", c.text("plan")},
+                             {"setup", plan.setup},
+                             {"map", c.text("map")},
+                             {"seed", seed},
+                             {"position_noise", noise.position},
+                             {"heading_noise", noise.heading},
+                             {"predicted_success", predicted},
+                             {"success_rate", rate},
+                             {"runs", all}});
+  std::cout << successes << " of " << runs << " runs succeeded (" << 100 * rate << "%); the plan predicted "
+            << 100 * predicted << "%\nwrote " << c.text("out") << "\n";
+  return 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// lmp experiment paths
+
+namespace {
+
+struct PathTrial {
+  Eigen::Vector2d start, goal;
+  bool solved = false;
+  std::vector<Eigen::Vector2d> path;
+  std::vector<double> predicted_success, predicted_duration;
+  sim::PlanRun run;
+};
+
+// Start/goal pairs inside the mask, at least `min_distance` apart, drawn from the seed.
+std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> random_pairs(const Heightmap& map, const std::vector<bool>& allowed,
+                                                                       std::size_t n, double min_distance, Rng& rng) {
+  std::vector<Eigen::Vector2d> cells;
+  for (Eigen::Index r = 0; r < map.rows(); ++r) {
+    for (Eigen::Index col = 0; col < map.cols(); ++col) {
+      if (allowed[std::size_t(r * map.cols() + col)]) {
+        cells.push_back(map.origin() + map.resolution() * Eigen::Vector2d(double(col) + 0.5, double(r) + 0.5));
+      }
+    }
+  }
+  if (cells.empty()) throw Error("experiment: the mask allows no start or goal");
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> pairs;
+  for (int attempt = 0; pairs.size() < n; ++attempt) {
+    if (attempt > 1000 * int(n) + 1000) {
+      throw Error("experiment: no start/goal pairs " + std::to_string(min_distance) + " m apart inside the mask");
+    }
+    const auto& a = cells[uniform_index(rng, cells.size())];
+    const auto& b = cells[uniform_index(rng, cells.size())];
+    if ((a - b).norm() >= min_distance) pairs.emplace_back(a, b);
+  }
+  return pairs;
+}
+
+// The mask as one flag per map cell (row 0 = smallest y, as the heightmap): a PNG of the map's
+// size whose non-zero pixels allow starts and goals; never within the rover's map margin.
+std::vector<bool> read_mask(const Command& c, const Heightmap& map) {
+  std::vector<bool> allowed(std::size_t(map.rows() * map.cols()));
+  const double border = RoverSetup::map_margin;
+  for (Eigen::Index r = 0; r < map.rows(); ++r) {
+    for (Eigen::Index col = 0; col < map.cols(); ++col) {
+      const Eigen::Vector2d p = map.resolution() * Eigen::Vector2d(double(col) + 0.5, double(r) + 0.5);
+      allowed[std::size_t(r * map.cols() + col)] = (p.array() > border).all() && (p.array() < map.extent().array() - border).all();
+    }
+  }
+  if (!c.is_set("mask")) return allowed;
+  const Image mask = read_png(c.text("mask"));
+  if (mask.width != map.cols() || mask.height != map.rows()) {
+    c.fail("--mask " + c.text("mask") + " is " + std::to_string(mask.width) + " x " + std::to_string(mask.height) +
+           " pixels, the map " + std::to_string(map.cols()) + " x " + std::to_string(map.rows()) + " cells: they must match");
+  }
+  for (Eigen::Index r = 0; r < map.rows(); ++r) {
+    for (Eigen::Index col = 0; col < map.cols(); ++col) {
+      const std::size_t pixel = (std::size_t(map.rows() - 1 - r) * std::size_t(mask.width) + std::size_t(col)) *
+                                std::size_t(mask.channels);  // image rows run top down
+      allowed[std::size_t(r * map.cols() + col)] = allowed[std::size_t(r * map.cols() + col)] && mask.samples[pixel] != 0;
+    }
+  }
+  return allowed;
+}
+
+// AUC, or null when one outcome is missing.
+nlohmann::json auc_or_null(const std::vector<double>& scores, const std::vector<bool>& labels) {
+  std::size_t positives = 0;
+  for (const bool l : labels) positives += l;
+  if (positives == 0 || positives == labels.size()) return nullptr;
+  return roc_auc(scores, labels);
+}
+
+}  // namespace
+
+Command experiment_command() {
+  Command c("experiment paths",
+            "The paper's path experiment (Sec. V-A): random start/goal pairs inside a mask, each\n"
+            "planned with RRT* (survival risk, tau 0.5, range 0.45 m, heading fixed towards the goal)\n"
+            "and executed in MuJoCo; reports Table I (counts and AUC of single motions, paths and\n"
+            "sub-paths), the executed success rate, the sub-path calibration and the predicted vs\n"
+            "measured durations (3 s bins), as JSON and PNG.");
+  c.required("setup", "rover", "robot and model setup (rover)")
+      .required("map", "FILE.{png,npy}", "heightmap")
+      .required("resolution", "M", "metres per cell of the heightmap")
+      .option("height-scale", "M", "PNG only: metres at the largest grey value", "1")
+      .option("mask", "FILE.png", "starts and goals where non-zero, the map's size (default: all but 0.7 m)")
+      .option("weights", "W.safetensors", "the rover's network", "models/rover.safetensors")
+      .option("pairs", "N", "start/goal pairs", "100")
+      .option("min-distance", "M", "least distance between start and goal", "3")
+      .option("time", "S", "planning time per pair, seconds", "10")
+      .option("threads", "T", "pairs planned and executed at once", "1")
+      .option("seed", "N", "random seed of the pairs and planners", "0")
+      .required("out", "DIR", "directory for experiment.json and the pictures");
+  return c;
+}
+
+int run_experiment(const Command& c) {
+  if (c.text("setup") != "rover") c.fail("--setup must be rover (the diffdrive experiment is not written yet)");
+#ifndef LMP_HAVE_MUJOCO
+  no_mujoco(c);
+#else
+  using Setup = RoverSetup;
+  auto map = std::make_shared<const Heightmap>(read_map(c));
+  const auto allowed = read_mask(c, *map);
+  auto net = std::make_shared<Setup::Net>();
+  nn::load_weights(*net, c.text("weights"));
+  const std::size_t n = std::size_t(c.count("pairs", 1'000'000));
+  const int threads = int(c.count("threads", 256));
+  const double seconds = c.positive("time");
+  const std::uint64_t seed = c.seed("seed");
+  Rng rng(seed);
+  const auto pairs = random_pairs(*map, allowed, n, c.positive("min-distance"), rng);
+  std::vector<PathTrial> trials(n);
+  std::atomic<std::size_t> next{0};
+  std::mutex progress;
+  ProgressBar bar("pairs", n);
+  std::exception_ptr failure;
+  const auto worker = [&] {
+    try {
+      sim::RoverSimulator simulator(*map);
+      for (std::size_t i; (i = next++) < n;) {
+        PathTrial& t = trials[i];
+        std::tie(t.start, t.goal) = pairs[i];
+        const double heading = std::atan2(t.goal.y() - t.start.y(), t.goal.x() - t.start.x());
+        const Setup::Model model(net, map, Setup::geometry, {.heading = heading});
+        const Eigen::Vector2d margin = Eigen::Vector2d::Constant(Setup::map_margin);
+        RrtStar<Setup::Space, Setup::Model, SurvivalRisk> planner(
+            Setup::Space(Box<double, 2>(map->origin() + margin, map->origin() + map->extent() - margin)), model, {},
+            {.range = Setup::range, .tau = Setup::tau, .seed = seed + i, .budget = {.max_wall_seconds = seconds}});
+        const auto plan = planner.solve(t.start, {t.goal, Setup::goal_tolerance});
+        t.solved = plan.solved;
+        if (plan.solved) {
+          t.path = plan.states;
+          for (const auto& e : plan.estimates) t.predicted_success.push_back(e.success), t.predicted_duration.push_back(e.duration);
+          std::vector<Pose2<double>> states;
+          for (const auto& p : plan.states) states.push_back({p.x(), p.y(), heading});
+          Rng noise(seed ^ (0x9e3779b97f4a7c15ull * (i + 1)));
+          t.run = run_rover(simulator, states, {0.02, 0.035}, noise);
+        }
+        const std::lock_guard lock(progress);
+        bar.add(1);
+      }
+    } catch (...) {
+      const std::lock_guard lock(progress);
+      if (!failure) failure = std::current_exception();
+      next = n;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 1; k < threads; ++k) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  bar.finish();
+  if (failure) std::rethrow_exception(failure);
+
+  // Table I: single motions (e), whole paths (pi) and sub-paths (sub-pi).
+  std::vector<double> motion_p, path_p, sub_p, sub_predicted_duration, sub_duration;
+  std::vector<bool> motion_ok, path_ok, sub_ok;
+  std::size_t solved = 0, succeeded = 0;
+  nlohmann::json paths = nlohmann::json::array();
+  for (const auto& t : trials) {
+    nlohmann::json j{{"start", {t.start.x(), t.start.y()}}, {"goal", {t.goal.x(), t.goal.y()}}, {"solved", t.solved}};
+    if (t.solved) {
+      ++solved;
+      succeeded += t.run.success();
+      double p = 1;
+      for (const double e : t.predicted_success) p *= e;
+      path_p.push_back(p);
+      path_ok.push_back(t.run.success());
+      std::vector<bool> ran_ok;
+      std::vector<double> ran_duration;
+      for (std::size_t k = 0; k < t.run.segments.size(); ++k) {
+        motion_p.push_back(t.predicted_success[k]);
+        motion_ok.push_back(t.run.segments[k].success);
+        ran_ok.push_back(t.run.segments[k].success);
+        ran_duration.push_back(t.run.segments[k].duration);
+      }
+      for (const auto& s : sub_paths(t.predicted_success, t.predicted_duration, ran_ok, ran_duration)) {
+        sub_p.push_back(s.predicted_success);
+        sub_ok.push_back(s.success);
+        if (s.success) sub_predicted_duration.push_back(s.predicted_duration), sub_duration.push_back(s.duration);
+      }
+      nlohmann::json path = nlohmann::json::array();
+      for (const auto& q : t.path) path.push_back({q.x(), q.y()});
+      j["path"] = path;
+      j["predicted_success"] = p;
+      j["run"] = run_json(t.run);
+    }
+    paths.push_back(j);
+  }
+  const auto calibration_table = calibration(sub_p, sub_ok, 20);
+  double worst_gap = 0;  // in bins of >= 50 sub-paths
+  nlohmann::json bins = nlohmann::json::array();
+  for (const auto& b : calibration_table) {
+    if (b.count >= 50) worst_gap = std::max(worst_gap, std::abs(b.observed - b.mean_predicted));
+    bins.push_back({{"lower", b.lower}, {"upper", b.upper}, {"count", b.count}, {"mean_predicted", b.mean_predicted},
+                    {"observed", b.observed}});
+  }
+  nlohmann::json duration_bins = nlohmann::json::array();
+  for (const auto& b : binned_regression(sub_predicted_duration, sub_duration, 3.0)) {
+    duration_bins.push_back({{"lower", b.lower}, {"upper", b.upper}, {"count", b.count},
+                             {"mean_predicted", b.mean_predicted}, {"mean_true", b.mean_true}, {"sd_true", b.sd_true}});
+  }
+  const auto row = [](const std::vector<double>& p, const std::vector<bool>& ok) {
+    std::size_t positives = 0;
+    for (const bool l : ok) positives += l;
+    return nlohmann::json{{"count", ok.size()}, {"successes", positives}, {"auc", auc_or_null(p, ok)}};
+  };
+  const nlohmann::json report{{"setup", "rover"},
+                              {"map", c.text("map")},
+                              {"weights", c.text("weights")},
+                              {"pairs", n},
+                              {"planning_seconds", seconds},
+                              {"seed", seed},
+                              {"solved", solved},
+                              {"executed_success_rate", solved ? double(succeeded) / double(solved) : 0.0},
+                              {"table_1", {{"motions", row(motion_p, motion_ok)},
+                                           {"paths", row(path_p, path_ok)},
+                                           {"sub_paths", row(sub_p, sub_ok)}}},
+                              {"sub_path_calibration", bins},
+                              {"sub_path_ece", expected_calibration_error(calibration_table)},
+                              {"sub_path_worst_gap_in_bins_of_50", worst_gap},
+                              {"sub_path_durations", duration_bins},
+                              {"paths", paths}};
+  const std::filesystem::path dir = c.text("out");
+  std::filesystem::create_directories(dir);
+  write_json(dir / "experiment.json", report);
+  write_png(dir / "subpath-calibration.png", calibration_picture(calibration_table));
+  if (!sub_duration.empty()) {
+    write_png(dir / "subpath-duration.png", regression_picture(sub_predicted_duration, sub_duration, 3.0, "SUB-PATH DURATION (S)"));
+  }
+  MapCanvas canvas(*map, hillshade(*map));  // every path, green if its run succeeded, red if not
+  for (const auto& t : trials) {
+    for (std::size_t k = 0; k + 1 < t.path.size(); ++k) {
+      canvas.line(t.path[k], t.path[k + 1], t.run.success() ? probability_colour(1) : probability_colour(0), 2, 0.8);
+    }
+  }
+  write_png(dir / "paths.png", canvas.image());
+  const auto& table = report["table_1"];
+  std::cout << solved << " of " << n << " pairs solved; " << succeeded << " executed paths succeeded ("
+            << (solved ? 100.0 * double(succeeded) / double(solved) : 0.0) << "%)\n";
+  for (const char* k : {"motions", "paths", "sub_paths"}) {
+    std::cout << "  " << k << ": " << table[k]["count"] << ", AUC " << table[k]["auc"] << "\n";
+  }
+  std::cout << "sub-path calibration: ECE " << report["sub_path_ece"] << ", worst gap in bins of >= 50: " << worst_gap
+            << "\nwrote " << dir.string() << "/{experiment.json,subpath-calibration.png,subpath-duration.png,paths.png}\n";
+  return 0;
+#endif
+}
+
+}  // namespace lmp::cli
