@@ -87,9 +87,11 @@ StartNoise start_noise(const Command& c, bool rover) {
   return n;
 }
 
+#ifndef LMP_HAVE_MUJOCO
 [[noreturn]] void no_mujoco(const Command& c) {
   c.fail("this lmp was built without MuJoCo, which the rover needs: run scripts/setup, then build again");
 }
+#endif
 
 }  // namespace
 
