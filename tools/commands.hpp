@@ -6,6 +6,10 @@
 // a run function that returns the exit status.
 #include "cli.hpp"
 
+namespace lmp {
+struct GeometricParameters;
+}
+
 namespace lmp::cli {
 
 Command plan_command();
@@ -28,5 +32,10 @@ int run_execute(const Command& c);
 
 Command experiment_command();
 int run_experiment(const Command& c);
+
+Command baseline_command();
+int run_baseline(const Command& c);
+/// The geometric baseline's parameters from lmp baseline's output. \throws lmp::Error.
+GeometricParameters read_geometric_parameters(const std::string& path);
 
 }  // namespace lmp::cli

@@ -17,6 +17,7 @@
 #include <lmp/eval/metrics.hpp>
 #include <lmp/eval/subpaths.hpp>
 #include <lmp/io/plan_json.hpp>
+#include <lmp/model/geometric_model.hpp>
 #include <lmp/model/setups.hpp>
 #include <lmp/nn/weights.hpp>
 #include <lmp/planner/rrt_star.hpp>
@@ -172,8 +173,8 @@ int run_execute(const Command& c) {
 
 namespace {
 
+// One model's path for one start/goal pair, and its execution.
 struct PathTrial {
-  Eigen::Vector2d start, goal;
   bool solved = false;
   std::vector<Eigen::Vector2d> path;
   std::vector<double> predicted_success, predicted_duration;
@@ -239,96 +240,17 @@ nlohmann::json auc_or_null(const std::vector<double>& scores, const std::vector<
   return roc_auc(scores, labels);
 }
 
-}  // namespace
 
-Command experiment_command() {
-  Command c("experiment paths",
-            "The paper's path experiment (Sec. V-A): random start/goal pairs inside a mask, each\n"
-            "planned with RRT* (survival risk, tau 0.5, range 0.45 m, heading fixed towards the goal)\n"
-            "and executed in MuJoCo; reports Table I (counts and AUC of single motions, paths and\n"
-            "sub-paths), the executed success rate, the sub-path calibration and the predicted vs\n"
-            "measured durations (3 s bins), as JSON and PNG.");
-  c.required("setup", "rover", "robot and model setup (rover)")
-      .required("map", "FILE.{png,npy}", "heightmap")
-      .required("resolution", "M", "metres per cell of the heightmap")
-      .option("height-scale", "M", "PNG only: metres at the largest grey value", "1")
-      .option("mask", "FILE.png", "starts and goals where non-zero, the map's size (default: all but 0.7 m)")
-      .option("weights", "W.safetensors", "the rover's network", "models/rover.safetensors")
-      .option("pairs", "N", "start/goal pairs", "100")
-      .option("min-distance", "M", "least distance between start and goal", "3")
-      .option("time", "S", "planning time per pair, seconds", "10")
-      .option("threads", "T", "pairs planned and executed at once", "1")
-      .option("seed", "N", "random seed of the pairs and planners", "0")
-      .required("out", "DIR", "directory for experiment.json and the pictures");
-  return c;
-}
-
-int run_experiment(const Command& c) {
-  if (c.text("setup") != "rover") c.fail("--setup must be rover (the diffdrive experiment is not written yet)");
-#ifndef LMP_HAVE_MUJOCO
-  no_mujoco(c);
-#else
-  using Setup = RoverSetup;
-  auto map = std::make_shared<const Heightmap>(read_map(c));
-  const auto allowed = read_mask(c, *map);
-  auto net = std::make_shared<Setup::Net>();
-  nn::load_weights(*net, c.text("weights"));
-  const std::size_t n = std::size_t(c.count("pairs", 1'000'000));
-  const int threads = int(c.count("threads", 256));
-  const double seconds = c.positive("time");
-  const std::uint64_t seed = c.seed("seed");
-  Rng rng(seed);
-  const auto pairs = random_pairs(*map, allowed, n, c.positive("min-distance"), rng);
-  std::vector<PathTrial> trials(n);
-  std::atomic<std::size_t> next{0};
-  std::mutex progress;
-  ProgressBar bar("pairs", n);
-  std::exception_ptr failure;
-  const auto worker = [&] {
-    try {
-      sim::RoverSimulator simulator(*map);
-      for (std::size_t i; (i = next++) < n;) {
-        PathTrial& t = trials[i];
-        std::tie(t.start, t.goal) = pairs[i];
-        const double heading = std::atan2(t.goal.y() - t.start.y(), t.goal.x() - t.start.x());
-        const Setup::Model model(net, map, Setup::geometry, {.heading = heading});
-        const Eigen::Vector2d margin = Eigen::Vector2d::Constant(Setup::map_margin);
-        RrtStar<Setup::Space, Setup::Model, SurvivalRisk> planner(
-            Setup::Space(Box<double, 2>(map->origin() + margin, map->origin() + map->extent() - margin)), model, {},
-            {.range = Setup::range, .tau = Setup::tau, .seed = seed + i, .budget = {.max_wall_seconds = seconds}});
-        const auto plan = planner.solve(t.start, {t.goal, Setup::goal_tolerance});
-        t.solved = plan.solved;
-        if (plan.solved) {
-          t.path = plan.states;
-          for (const auto& e : plan.estimates) t.predicted_success.push_back(e.success), t.predicted_duration.push_back(e.duration);
-          std::vector<Pose2<double>> states;
-          for (const auto& p : plan.states) states.push_back({p.x(), p.y(), heading});
-          Rng noise(seed ^ (0x9e3779b97f4a7c15ull * (i + 1)));
-          t.run = run_rover(simulator, states, {0.02, 0.035}, noise);
-        }
-        const std::lock_guard lock(progress);
-        bar.add(1);
-      }
-    } catch (...) {
-      const std::lock_guard lock(progress);
-      if (!failure) failure = std::current_exception();
-      next = n;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  bar.finish();
-  if (failure) std::rethrow_exception(failure);
-
-  // Table I: single motions (e), whole paths (pi) and sub-paths (sub-pi).
+// Table I, the executed success and the sub-path figures of one model's trials, as JSON;
+// writes the pictures into `dir` with names starting `prefix`.
+nlohmann::json analyse(const std::vector<PathTrial>& trials, const Heightmap& map, const std::filesystem::path& dir,
+                       const std::string& prefix) {
   std::vector<double> motion_p, path_p, sub_p, sub_predicted_duration, sub_duration;
   std::vector<bool> motion_ok, path_ok, sub_ok;
   std::size_t solved = 0, succeeded = 0;
   nlohmann::json paths = nlohmann::json::array();
   for (const auto& t : trials) {
-    nlohmann::json j{{"start", {t.start.x(), t.start.y()}}, {"goal", {t.goal.x(), t.goal.y()}}, {"solved", t.solved}};
+    nlohmann::json j{{"solved", t.solved}};
     if (t.solved) {
       ++solved;
       succeeded += t.run.success();
@@ -357,10 +279,10 @@ int run_experiment(const Command& c) {
     }
     paths.push_back(j);
   }
-  const auto calibration_table = calibration(sub_p, sub_ok, 20);
+  const auto table = calibration(sub_p, sub_ok, 20);
   double worst_gap = 0;  // in bins of >= 50 sub-paths
   nlohmann::json bins = nlohmann::json::array();
-  for (const auto& b : calibration_table) {
+  for (const auto& b : table) {
     if (b.count >= 50) worst_gap = std::max(worst_gap, std::abs(b.observed - b.mean_predicted));
     bins.push_back({{"lower", b.lower}, {"upper", b.upper}, {"count", b.count}, {"mean_predicted", b.mean_predicted},
                     {"observed", b.observed}});
@@ -375,44 +297,168 @@ int run_experiment(const Command& c) {
     for (const bool l : ok) positives += l;
     return nlohmann::json{{"count", ok.size()}, {"successes", positives}, {"auc", auc_or_null(p, ok)}};
   };
-  const nlohmann::json report{{"setup", "rover"},
-                              {"map", c.text("map")},
-                              {"weights", c.text("weights")},
-                              {"pairs", n},
-                              {"planning_seconds", seconds},
-                              {"seed", seed},
-                              {"solved", solved},
-                              {"executed_success_rate", solved ? double(succeeded) / double(solved) : 0.0},
-                              {"table_1", {{"motions", row(motion_p, motion_ok)},
-                                           {"paths", row(path_p, path_ok)},
-                                           {"sub_paths", row(sub_p, sub_ok)}}},
-                              {"sub_path_calibration", bins},
-                              {"sub_path_ece", expected_calibration_error(calibration_table)},
-                              {"sub_path_worst_gap_in_bins_of_50", worst_gap},
-                              {"sub_path_durations", duration_bins},
-                              {"paths", paths}};
-  const std::filesystem::path dir = c.text("out");
-  std::filesystem::create_directories(dir);
-  write_json(dir / "experiment.json", report);
-  write_png(dir / "subpath-calibration.png", calibration_picture(calibration_table));
-  if (!sub_duration.empty()) {
-    write_png(dir / "subpath-duration.png", regression_picture(sub_predicted_duration, sub_duration, 3.0, "SUB-PATH DURATION (S)"));
+  double executed_time = 0;
+  for (const auto& t : trials) {
+    if (t.solved && t.run.success()) executed_time += t.run.duration();
   }
-  MapCanvas canvas(*map, hillshade(*map));  // every path, green if its run succeeded, red if not
+  write_png(dir / (prefix + "subpath-calibration.png"), calibration_picture(table));
+  if (!sub_duration.empty()) {
+    write_png(dir / (prefix + "subpath-duration.png"),
+              regression_picture(sub_predicted_duration, sub_duration, 3.0, "SUB-PATH DURATION (S)"));
+  }
+  MapCanvas canvas(map, hillshade(map));  // every path, green if its run succeeded, red if not
   for (const auto& t : trials) {
     for (std::size_t k = 0; k + 1 < t.path.size(); ++k) {
-      canvas.line(t.path[k], t.path[k + 1], t.run.success() ? probability_colour(1) : probability_colour(0), 2, 0.8);
+      canvas.line(t.path[k], t.path[k + 1], probability_colour(t.run.success() ? 1 : 0), 2, 0.8);
     }
   }
-  write_png(dir / "paths.png", canvas.image());
-  const auto& table = report["table_1"];
-  std::cout << solved << " of " << n << " pairs solved; " << succeeded << " executed paths succeeded ("
-            << (solved ? 100.0 * double(succeeded) / double(solved) : 0.0) << "%)\n";
-  for (const char* k : {"motions", "paths", "sub_paths"}) {
-    std::cout << "  " << k << ": " << table[k]["count"] << ", AUC " << table[k]["auc"] << "\n";
+  write_png(dir / (prefix + "paths.png"), canvas.image());
+  return {{"solved", solved},
+          {"executed_success_rate", solved ? double(succeeded) / double(solved) : 0.0},
+          {"mean_duration_of_successful_paths", succeeded ? executed_time / double(succeeded) : 0.0},
+          {"table_1", {{"motions", row(motion_p, motion_ok)}, {"paths", row(path_p, path_ok)}, {"sub_paths", row(sub_p, sub_ok)}}},
+          {"sub_path_calibration", bins},
+          {"sub_path_ece", expected_calibration_error(table)},
+          {"sub_path_worst_gap_in_bins_of_50", worst_gap},
+          {"sub_path_durations", duration_bins},
+          {"paths", paths}};
+}
+
+void print_summary(const std::string& name, const nlohmann::json& r, std::size_t pairs) {
+  const auto& t = r["table_1"];
+  std::cout << name << ": " << r["solved"] << " of " << pairs << " pairs solved, executed success "
+            << 100 * r["executed_success_rate"].get<double>() << "%; AUC motions " << t["motions"]["auc"] << " ("
+            << t["motions"]["count"] << "), paths " << t["paths"]["auc"] << " (" << t["paths"]["count"] << "), sub-paths "
+            << t["sub_paths"]["auc"] << " (" << t["sub_paths"]["count"] << "); sub-path ECE " << r["sub_path_ece"]
+            << ", worst gap in bins of >= 50: " << r["sub_path_worst_gap_in_bins_of_50"] << "\n";
+}
+
+#ifdef LMP_HAVE_MUJOCO
+// Plans from start to goal with `model` (RRT*, survival risk, the rover's tau and range) and,
+// when it finds a path, drives it in the simulator from a start moved by `noise`.
+template <class Model>
+PathTrial plan_and_run(const Model& model, const Heightmap& map, sim::RoverSimulator& simulator,
+                       const Eigen::Vector2d& start, const Eigen::Vector2d& goal, double heading, double seconds,
+                       std::uint64_t seed, Rng noise) {
+  using Setup = RoverSetup;
+  const Eigen::Vector2d margin = Eigen::Vector2d::Constant(Setup::map_margin);
+  RrtStar<Setup::Space, Model, SurvivalRisk> planner(
+      Setup::Space(Box<double, 2>(map.origin() + margin, map.origin() + map.extent() - margin)), model, {},
+      {.range = Setup::range, .tau = Setup::tau, .seed = seed, .budget = {.max_wall_seconds = seconds}});
+  const auto plan = planner.solve(start, {goal, Setup::goal_tolerance});
+  PathTrial t;
+  t.solved = plan.solved;
+  if (!plan.solved) return t;
+  t.path = plan.states;
+  for (const auto& e : plan.estimates) t.predicted_success.push_back(e.success), t.predicted_duration.push_back(e.duration);
+  std::vector<Pose2<double>> states;
+  for (const auto& p : plan.states) states.push_back({p.x(), p.y(), heading});
+  t.run = run_rover(simulator, states, {0.02, 0.035}, noise);
+  return t;
+}
+#endif
+
+}  // namespace
+
+Command experiment_command() {
+  Command c("experiment paths",
+            "The paper's path experiment (Sec. V-A): random start/goal pairs inside a mask, each\n"
+            "planned with RRT* (survival risk, tau 0.5, range 0.45 m, heading fixed towards the goal)\n"
+            "and executed in MuJoCo; reports Table I (counts and AUC of single motions, paths and\n"
+            "sub-paths), the executed success rate, the sub-path calibration and the predicted vs\n"
+            "measured durations (3 s bins), as JSON and PNG.");
+  c.required("setup", "rover", "robot and model setup (rover)")
+      .required("map", "FILE.{png,npy}", "heightmap")
+      .required("resolution", "M", "metres per cell of the heightmap")
+      .option("height-scale", "M", "PNG only: metres at the largest grey value", "1")
+      .option("mask", "FILE.png", "starts and goals where non-zero, the map's size (default: all but 0.7 m)")
+      .option("weights", "W.safetensors", "the rover's network", "models/rover.safetensors")
+      .option("baseline", "MODEL.json", "also plan and run every pair with this geometric baseline (lmp baseline)")
+      .option("pairs", "N", "start/goal pairs", "100")
+      .option("min-distance", "M", "least distance between start and goal", "3")
+      .option("time", "S", "planning time per pair, seconds", "10")
+      .option("threads", "T", "pairs planned and executed at once", "1")
+      .option("seed", "N", "random seed of the pairs and planners", "0")
+      .required("out", "DIR", "directory for experiment.json and the pictures");
+  return c;
+}
+
+int run_experiment(const Command& c) {
+  if (c.text("setup") != "rover") c.fail("--setup must be rover (the diffdrive experiment is not written yet)");
+#ifndef LMP_HAVE_MUJOCO
+  no_mujoco(c);
+#else
+  using Setup = RoverSetup;
+  auto map = std::make_shared<const Heightmap>(read_map(c));
+  const auto allowed = read_mask(c, *map);
+  auto net = std::make_shared<Setup::Net>();
+  nn::load_weights(*net, c.text("weights"));
+  std::optional<GeometricParameters> baseline;
+  std::shared_ptr<const TraversabilityMaps> traversability;
+  if (c.is_set("baseline")) {
+    baseline = read_geometric_parameters(c.text("baseline"));
+    traversability = std::make_shared<const TraversabilityMaps>(*map, baseline->footprint_radius);
   }
-  std::cout << "sub-path calibration: ECE " << report["sub_path_ece"] << ", worst gap in bins of >= 50: " << worst_gap
-            << "\nwrote " << dir.string() << "/{experiment.json,subpath-calibration.png,subpath-duration.png,paths.png}\n";
+  const std::size_t n = std::size_t(c.count("pairs", 1'000'000));
+  const int threads = int(c.count("threads", 256));
+  const double seconds = c.positive("time");
+  const std::uint64_t seed = c.seed("seed");
+  Rng rng(seed);
+  const auto pairs = random_pairs(*map, allowed, n, c.positive("min-distance"), rng);
+  std::vector<PathTrial> cnn(n), geometric(n);
+  std::atomic<std::size_t> next{0};
+  std::mutex progress;
+  ProgressBar bar("pairs", n);
+  std::exception_ptr failure;
+  const auto worker = [&] {
+    try {
+      sim::RoverSimulator simulator(*map);
+      for (std::size_t i; (i = next++) < n;) {
+        const auto& [start, goal] = pairs[i];
+        const double heading = std::atan2(goal.y() - start.y(), goal.x() - start.x());  // the rover faces the goal
+        const Rng noise(seed ^ (0x9e3779b97f4a7c15ull * (i + 1)));  // the same start for both models
+        cnn[i] = plan_and_run(Setup::Model(net, map, Setup::geometry, {.heading = heading}), *map, simulator, start, goal,
+                              heading, seconds, seed + i, noise);
+        if (baseline) {
+          geometric[i] = plan_and_run(GeometricModel(traversability, *baseline, heading), *map, simulator, start, goal,
+                                      heading, seconds, seed + i, noise);
+        }
+        const std::lock_guard lock(progress);
+        bar.add(1);
+      }
+    } catch (...) {
+      const std::lock_guard lock(progress);
+      if (!failure) failure = std::current_exception();
+      next = n;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 1; k < threads; ++k) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  bar.finish();
+  if (failure) std::rethrow_exception(failure);
+
+  const std::filesystem::path dir = c.text("out");
+  std::filesystem::create_directories(dir);
+  nlohmann::json pair_list = nlohmann::json::array();
+  for (const auto& [a, b] : pairs) pair_list.push_back({{"start", {a.x(), a.y()}}, {"goal", {b.x(), b.y()}}});
+  nlohmann::json report{{"setup", "rover"},
+                        {"map", c.text("map")},
+                        {"weights", c.text("weights")},
+                        {"pairs", n},
+                        {"planning_seconds", seconds},
+                        {"seed", seed},
+                        {"start_goal_pairs", pair_list},
+                        {"cnn", analyse(cnn, *map, dir, "")}};
+  print_summary("CNN", report["cnn"], n);
+  if (baseline) {
+    report["baseline_parameters"] = c.text("baseline");
+    report["geometric"] = analyse(geometric, *map, dir, "geometric-");
+    print_summary("geometric baseline", report["geometric"], n);
+  }
+  write_json(dir / "experiment.json", report);
+  std::cout << "wrote " << dir.string() << "/experiment.json and the pictures\n";
   return 0;
 #endif
 }

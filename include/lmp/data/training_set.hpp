@@ -68,19 +68,36 @@ class TrainingSet {
     return out;
   }
 
-  /// Training samples for records `ids`, their patches cut into `patches` (resized to fit).
+  /// Training samples for records `ids`, their patches cut into `patches` (resized to fit). An
+  /// id of n + i, n the number of records, stands for record i mirrored left to right (see
+  /// mirrored()).
   void samples(std::span<const std::size_t> ids, std::vector<float>& patches,
                std::vector<nn::TrainingSample<Net>>& out) const {
     patches.resize(ids.size() * Net::patch_values);
     out.clear();
     Patch<patch_size> patch;
+    const std::size_t n = dataset_.motions.size();
     for (std::size_t k = 0; k < ids.size(); ++k) {
-      const MotionRecord& r = dataset_.motions[ids[k]];
+      const bool mirror = ids[k] >= n;
+      const MotionRecord& r = dataset_.motions[mirror ? ids[k] - n : ids[k]];
       extract_patch<patch_size>(terrains_[r.terrain], {r.x, r.y}, r.theta, Setup::geometry, patch);
+      if (mirror) patch.rowwise().reverseInPlace();  // columns run to the robot's right
       std::copy(patch.data(), patch.data() + Net::patch_values, patches.begin() + std::ptrdiff_t(k * Net::patch_values));
-      out.push_back({patches.data() + k * Net::patch_values, SetupInputs<Setup>::motion(r), r.success,
-                     SetupInputs<Setup>::has_regression(r), float(r.regression)});
+      auto motion = SetupInputs<Setup>::motion(r);
+      if (mirror) motion[1] = -motion[1];  // the target's y (left)
+      out.push_back({patches.data() + k * Net::patch_values, motion, r.success, SetupInputs<Setup>::has_regression(r),
+                     float(r.regression)});
     }
+  }
+
+  /// The ids of the mirrored copies of records `ids`: a robot that is left-right symmetric
+  /// (the rover, not the diffdrive with its arm on the right) meets the mirrored terrain with
+  /// the mirrored target as it met the original, which doubles the training data. The patch's
+  /// cells sit at -s/2 .. s/2 - 1 across, so the mirror image is shifted by one cell (2 cm).
+  [[nodiscard]] std::vector<std::size_t> mirrored(std::span<const std::size_t> ids) const {
+    std::vector<std::size_t> out;
+    for (const std::size_t i : ids) out.push_back(i + dataset_.motions.size());
+    return out;
   }
 
  private:
@@ -97,6 +114,7 @@ struct FitOptions {
   int threads = 1;
   int patience = 4;  ///< epochs without a better validation loss before stopping early
   std::optional<double> regression_weight;  ///< of the squared error in the loss; default: the setup's
+  std::optional<bool> mirror;  ///< add the mirrored training motions; default: the setup's
 };
 
 /// What one epoch did.
@@ -162,6 +180,10 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
   auto train = set.split(Split::train);
   const auto validation = set.split(Split::validation);
   if (train.empty() || validation.empty()) throw Error("training: the dataset needs train and validation terrains");
+  if (o.mirror.value_or(Setup::mirror_symmetric)) {
+    const auto copies = set.mirrored(train);
+    train.insert(train.end(), copies.begin(), copies.end());
+  }
   nn::initialise(net, o.seed);
   start_regression_at_mean(net, set, train);
   nn::Trainer<typename Setup::Net> trainer(net, {.learning_rate = o.learning_rate}, o.threads, o.seed,

@@ -27,6 +27,7 @@ struct RoverSetup {
   /// Training: durations (mean 4 s, standard deviation 1.8 s in data/rover) weigh 1/4 in the
   /// loss, about 1/variance, so that their squared error (s^2) does not swamp the cross-entropy.
   static constexpr double regression_weight = 0.25;
+  static constexpr bool mirror_symmetric = true;  ///< train on mirrored motions too
 };
 
 /// Setup B: a differential-drive robot with an arm it does not know about, planning over SE(2)
@@ -43,6 +44,7 @@ struct DiffDriveSetup {
   static constexpr double heading_weight = 0.5;
   static constexpr double goal_tolerance = 0.1;
   static constexpr double regression_weight = 1.0;  ///< distances in metres, as the paper: 1:1
+  static constexpr bool mirror_symmetric = false;   ///< the arm is on the right
 };
 
 }  // namespace lmp
