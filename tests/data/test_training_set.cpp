@@ -2,6 +2,9 @@
 // Copyright (c) 2026 the lmp authors
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <memory>
+
 #include <lmp/data/training_set.hpp>
 
 TEST_CASE("training set: patches cut at the records' poses; a mirrored copy flips the patch and the target") {
@@ -44,4 +47,36 @@ TEST_CASE("training set: patches cut at the records' poses; a mirrored copy flip
     CHECK(flipped.has_regression == r.success);  // failures carry no duration
     CHECK(flipped.regression == float(r.regression));
   }
+}
+
+TEST_CASE("training set: fit() trains a rover network on original and mirrored motions, deterministically") {
+  lmp::data::Dataset d;
+  d.manifest = {.setup = "rover", .seed = 1, .motions = 40, .motions_per_chunk = 40};
+  for (const auto split : {lmp::data::Split::train, lmp::data::Split::validation}) {
+    lmp::data::TerrainRef ref{.generator = "family", .split = split};
+    ref.family = {.family = lmp::TerrainFamily::steps, .size = 4, .cells = 200, .max_height = 0.2, .seed = 3 + std::uint64_t(split)};
+    d.manifest.terrains.push_back(ref);
+  }
+  lmp::Rng rng(2);
+  for (int i = 0; i < 40; ++i) {
+    const bool success = i % 3 != 0;
+    d.motions.push_back({std::uint32_t(i % 2), lmp::uniform(rng, 1, 3), lmp::uniform(rng, 1, 3), lmp::uniform(rng, -3, 3),
+                         {0.3, 0.1}, success, success ? lmp::uniform(rng, 2, 6) : 0.0,
+                         success ? lmp::data::Failure::none : lmp::data::Failure::stuck});
+  }
+  const lmp::data::TrainingSet<lmp::RoverSetup> set(d);
+  const auto train = [&] {
+    auto net = std::make_unique<lmp::RoverSetup::Net>();
+    std::size_t batches = 0, total = 0;
+    lmp::data::FitOptions options;
+    options.epochs = 1, options.batch = 8, options.threads = 2;
+    const auto reports = lmp::data::fit<lmp::RoverSetup>(
+        *net, set, options, [&](std::size_t, std::size_t n) { ++batches, total = n; }, {});
+    CHECK(reports.size() == 1);
+    CHECK(total == 40);  // 20 training motions and their mirror images
+    CHECK(batches == 5);
+    return net;
+  };
+  const auto a = train(), b = train();
+  CHECK(std::equal(a->parameters().begin(), a->parameters().end(), b->parameters().begin()));
 }

@@ -156,7 +156,7 @@ void start_regression_at_mean(typename Setup::Net& net, const TrainingSet<Setup>
   double sum = 0;
   std::size_t n = 0;
   for (const std::size_t i : ids) {
-    const MotionRecord& r = set.dataset().motions[i];
+    const MotionRecord& r = set.dataset().motions[i % set.dataset().motions.size()];  // mirrored copies too
     if (SetupInputs<Setup>::has_regression(r)) sum += r.regression, ++n;
   }
   if (n > 0) net.parameters().back() = float(sum / double(n));  // the last bias: the regression output's
@@ -180,12 +180,13 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
   auto train = set.split(Split::train);
   const auto validation = set.split(Split::validation);
   if (train.empty() || validation.empty()) throw Error("training: the dataset needs train and validation terrains");
+
+  nn::initialise(net, o.seed);
+  start_regression_at_mean(net, set, train);
   if (o.mirror.value_or(Setup::mirror_symmetric)) {
     const auto copies = set.mirrored(train);
     train.insert(train.end(), copies.begin(), copies.end());
   }
-  nn::initialise(net, o.seed);
-  start_regression_at_mean(net, set, train);
   nn::Trainer<typename Setup::Net> trainer(net, {.learning_rate = o.learning_rate}, o.threads, o.seed,
                                            regression_weight);
   Rng rng(o.seed ^ 0x5eed);

@@ -21,12 +21,13 @@ namespace lmp {
 /// filters of elevation mapping): over a disc of the robot's footprint radius around every
 /// cell, the slope of the least-squares plane, the roughness (standard deviation of the
 /// heights about that plane) and the step height (the largest height difference between two
-/// neighbouring cells). Computed once per map.
+/// neighbouring cells). Computed once per map; holds no reference to it.
 class TraversabilityMaps {
  public:
   /// \throws lmp::Error for a footprint radius under one cell.
   TraversabilityMaps(const Heightmap& map, double footprint_radius)
-      : map_(map), slope_(map.rows(), map.cols()), roughness_(map.rows(), map.cols()), step_(map.rows(), map.cols()) {
+      : origin_(map.origin()), resolution_(map.resolution()), slope_(map.rows(), map.cols()),
+        roughness_(map.rows(), map.cols()), step_(map.rows(), map.cols()) {
     const int k = int(std::round(footprint_radius / map.resolution()));
     if (!(k >= 1)) throw Error("traversability: the footprint radius must be at least one cell");
     const auto& h = map.heights();
@@ -75,16 +76,15 @@ class TraversabilityMaps {
 
   /// (slope [rad], roughness [m], step [m]) at the cell under p (the nearest cell off the map).
   [[nodiscard]] std::array<double, 3> at(const Eigen::Vector2d& p) const {
-    const Eigen::Vector2d cell = (p - map_.origin()) / map_.resolution();
-    const auto r = std::clamp<Eigen::Index>(Eigen::Index(std::floor(cell.y())), 0, map_.rows() - 1);
-    const auto c = std::clamp<Eigen::Index>(Eigen::Index(std::floor(cell.x())), 0, map_.cols() - 1);
+    const Eigen::Vector2d cell = (p - origin_) / resolution_;
+    const auto r = std::clamp<Eigen::Index>(Eigen::Index(std::floor(cell.y())), 0, slope_.rows() - 1);
+    const auto c = std::clamp<Eigen::Index>(Eigen::Index(std::floor(cell.x())), 0, slope_.cols() - 1);
     return {double(slope_(r, c)), double(roughness_(r, c)), double(step_(r, c))};
   }
 
-  [[nodiscard]] const Heightmap& map() const { return map_; }
-
  private:
-  const Heightmap& map_;
+  Eigen::Vector2d origin_;
+  double resolution_;
   HeightArray slope_, roughness_, step_;
 };
 
