@@ -36,10 +36,11 @@ GeometricParameters read_geometric_parameters(const std::string& path) {
       out[i] = (*it)[i].get<double>();
     }
   };
-  std::array<double, 1> radius{};
-  numbers("footprint_radius", radius);
-  if (!(radius[0] > 0)) throw Error(path + ": \"footprint_radius\" must be positive");
-  p.footprint_radius = radius[0];
+  const auto radius = j.is_object() ? j.find("footprint_radius") : j.end();
+  if (radius == j.end() || !radius->is_number() || !(radius->get<double>() > 0) || !std::isfinite(radius->get<double>())) {
+    throw Error(path + ": \"footprint_radius\" must be a positive number of metres");
+  }
+  p.footprint_radius = radius->get<double>();
   numbers("success", p.success);
   numbers("duration", p.duration);
   return p;

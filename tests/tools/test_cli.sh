@@ -191,12 +191,15 @@ expect_success "experiment paths, 2 pairs" experiment
 "$lmp_python" - "$dir/exp/experiment.json" <<'PY' && ok || bad "experiment.json holds Table I and the sub-path analysis"
 import json, sys
 r = json.load(open(sys.argv[1]))
-assert r["pairs"] == 2 and len(r["paths"]) == 2
-table = r["table_1"]
-assert table["paths"]["count"] == r["solved"]
+assert r["pairs"] == 2 and len(r["start_goal_pairs"]) == 2 and "geometric" not in r
+cnn = r["cnn"]
+assert len(cnn["paths"]) == 2
+table = cnn["table_1"]
+assert table["paths"]["count"] == cnn["solved"]
 assert table["sub_paths"]["count"] >= table["paths"]["count"]
-assert len(r["sub_path_calibration"]) == 20
-assert sum(b["count"] for b in r["sub_path_calibration"]) == table["sub_paths"]["count"]
+assert len(cnn["sub_path_calibration"]) == 20
+assert sum(b["count"] for b in cnn["sub_path_calibration"]) == table["sub_paths"]["count"]
+assert table["motions"]["count"] == sum(len(p["run"]["segments"]) for p in cnn["paths"] if p["solved"])
 PY
 [[ -s "$dir/exp/subpath-calibration.png" && -s "$dir/exp/paths.png" ]] && ok || bad "experiment wrote its pictures"
 expect_error "experiment: diffdrive" "--setup must be rover" experiment --setup diffdrive
@@ -204,6 +207,16 @@ expect_error "experiment: pairs too far apart" "no start/goal pairs" experiment 
 "$lmp" terrain --family bumps --size 1 --cells 10 --max-height 0.02 --out "$dir/mask.png" >/dev/null
 expect_error "experiment: mask of another size" "they must match" experiment --mask "$dir/mask.png"
 expect_error "experiment: no kind" "needs what to run after it" "$lmp" experiment
+expect_success "baseline fits on the rover data" "$lmp" baseline --data "$models/../data/rover" --out "$dir/geo.json"
+grep -q "evaluation: 7500 motions: AUC 0\.[89]" "$dir/out" && ok || bad "baseline reports its evaluation AUC ($(cat "$dir/out"))"
+expect_success "experiment with the baseline" experiment --baseline "$dir/geo.json"
+"$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert len(r["geometric"]["paths"]) == len(r["cnn"]["paths"]) == 2' \
+  "$dir/exp/experiment.json" && ok || bad "the experiment reports both models on the same pairs"
+echo '{"footprint_radius": 0.3, "success": [1, 2], "duration": [0, 0, 0]}' >"$dir/bad-geo.json"
+expect_error "experiment: malformed baseline" "\"success\" must be an array of 6 numbers" experiment --baseline "$dir/bad-geo.json"
+echo '{"footprint_radius": -1, "success": [1, 2, 3, 4, 5, 6], "duration": [0, 0, 0]}' >"$dir/bad-geo.json"
+expect_error "experiment: negative footprint" "must be a positive number" experiment --baseline "$dir/bad-geo.json"
+expect_error "baseline: unknown split" "--split must be train, validation or evaluation" "$lmp" baseline --data "$models/../data/rover" --split test --out "$dir/geo2.json"
 # --- lmp collect ---------------------------------------------------------------------------
 collect() { "$lmp" collect --setup diffdrive --terrains 3 --motions 2500 --chunk 500 --seed 4 "$@"; }
 expect_success "collect, 1 thread" collect --threads 1 --out "$dir/ds1"
@@ -218,6 +231,7 @@ expect_success "collect resumes" collect --threads 2 --out "$dir/ds2"
 grep -q "2000 already there" "$dir/out" && ok || bad "collect: a resumed run skips the chunks already written"
 same_dataset "$dir/ds1" "$dir/ds2" && ok || bad "collect: a resumed run completes the same dataset"
 expect_error "collect: another dataset in the directory" "holds a different dataset" collect --seed 5 --out "$dir/ds1"
+expect_error "baseline: a diffdrive dataset" "is for rover datasets" "$lmp" baseline --data "$dir/ds1" --out "$dir/geo3.json"
 expect_error "collect: zero threads" "--threads must be in [1, 256]" collect --threads 0 --out "$dir/ds4"
 expect_error "collect: zero motions" "--motions must be in" "$lmp" collect --setup diffdrive --terrains 3 --motions 0 --out "$dir/ds4"
 expect_error "collect: two terrains" "at least 3 terrains" "$lmp" collect --setup diffdrive --terrains 2 --motions 10 --out "$dir/ds4"
