@@ -33,6 +33,9 @@ int run_execute(const Command& c);
 Command experiment_command();
 int run_experiment(const Command& c);
 
+Command door_command();
+int run_door(const Command& c);
+
 Command baseline_command();
 int run_baseline(const Command& c);
 /// The geometric baseline's parameters from lmp baseline's output. \throws lmp::Error.

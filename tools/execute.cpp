@@ -33,20 +33,10 @@
 
 #include "commands.hpp"
 #include "progress.hpp"
+#include "runs.hpp"
 
 namespace lmp::cli {
 namespace {
-
-// How far each run's start is moved from the plan's start, uniformly in each coordinate, so
-// that runs of one plan differ as a real robot's would (defaults per setup).
-struct StartNoise {
-  double position = 0, heading = 0;
-};
-
-Pose2<double> jittered(const Pose2<double>& q, const StartNoise& noise, Rng& rng) {
-  return {q.x + uniform(rng, -noise.position, noise.position), q.y + uniform(rng, -noise.position, noise.position),
-          wrap_angle(q.theta + uniform(rng, -noise.heading, noise.heading))};
-}
 
 #ifdef LMP_HAVE_MUJOCO
 sim::PlanRun run_rover(sim::RoverSimulator& simulator, std::vector<Pose2<double>> states, const StartNoise& noise,
@@ -63,30 +53,6 @@ sim::PlanRun run_diffdrive(const sim::DiffDriveSimulator& simulator, const PlanF
   return sim::execute_controls(simulator, jittered(plan.states.front(), noise, rng), controls, UnicycleLimits{}.duration);
 }
 
-nlohmann::json run_json(const sim::PlanRun& run) {
-  nlohmann::json segments = nlohmann::json::array();
-  for (const auto& s : run.segments) {
-    segments.push_back({{"success", s.success},
-                        {"failure", data::failure_names[std::size_t(s.failure)]},
-                        {"duration", s.duration},
-                        {"end", {s.end.x, s.end.y, s.end.theta}}});
-  }
-  return {{"success", run.success()}, {"duration", run.duration()}, {"segments", segments}};
-}
-
-Heightmap read_map(const Command& c) {
-  return read_heightmap(c.text("map"), {.resolution = c.positive("resolution"), .height_scale = c.positive("height-scale")});
-}
-
-StartNoise start_noise(const Command& c, bool rover) {
-  StartNoise n = rover ? StartNoise{0.02, 0.035} : StartNoise{0.002, 0.0175};
-  if (c.is_set("position-noise")) n.position = c.real("position-noise");
-  if (c.is_set("heading-noise")) n.heading = c.real("heading-noise");
-  if (!(n.position >= 0 && n.heading >= 0 && std::isfinite(n.position + n.heading))) {
-    c.fail("--position-noise and --heading-noise must be finite and not negative");
-  }
-  return n;
-}
 
 #ifndef LMP_HAVE_MUJOCO
 [[noreturn]] void no_mujoco(const Command& c) {
@@ -384,7 +350,7 @@ Command experiment_command() {
 }
 
 int run_experiment(const Command& c) {
-  if (c.text("setup") != "rover") c.fail("--setup must be rover (the diffdrive experiment is not written yet)");
+  if (c.text("setup") != "rover") c.fail("--setup must be rover (the differential drive has lmp experiment door)");
 #ifndef LMP_HAVE_MUJOCO
   no_mujoco(c);
 #else

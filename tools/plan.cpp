@@ -22,32 +22,10 @@
 #include <lmp/viz/plan_picture.hpp>
 
 #include "commands.hpp"
+#include "runs.hpp"
 
 namespace lmp::cli {
 namespace {
-
-// "x,y" or "x,y,theta" as numbers; `what` names the option in errors.
-std::vector<double> numbers(const Command& c, const std::string& option, std::size_t min_count, std::size_t max_count) {
-  const std::string text = c.text(option);
-  std::vector<double> values;
-  std::size_t begin = 0;
-  while (begin <= text.size()) {
-    const std::size_t end = std::min(text.find(',', begin), text.size());
-    double v = 0;
-    const auto [ptr, ec] = std::from_chars(text.data() + begin, text.data() + end, v);
-    if (ec != std::errc() || ptr != text.data() + end || !std::isfinite(v)) {
-      c.fail("--" + option + " needs finite numbers separated by commas, got '" + text + "'");
-    }
-    values.push_back(v);
-    begin = end + 1;
-  }
-  if (values.size() < min_count || values.size() > max_count) {
-    c.fail("--" + option + " needs " + (min_count == max_count ? std::to_string(min_count)
-                                                              : std::to_string(min_count) + " or " + std::to_string(max_count)) +
-           " comma-separated numbers, got '" + text + "'");
-  }
-  return values;
-}
 
 struct Query {
   Pose2<double> start;

@@ -207,6 +207,15 @@ expect_error "experiment: pairs too far apart" "no start/goal pairs" experiment 
 "$lmp" terrain --family bumps --size 1 --cells 10 --max-height 0.02 --out "$dir/mask.png" >/dev/null
 expect_error "experiment: mask of another size" "they must match" experiment --mask "$dir/mask.png"
 expect_error "experiment: no kind" "needs what to run after it" "$lmp" experiment
+door() {
+  "$lmp" experiment door --map "$models/../maps/door.png" --weights "$models/diffdrive.safetensors" --plans 2 --runs 3 \
+    --time 1 --threads 2 --out "$dir/door" "$@"
+}
+expect_success "experiment door, 2 plans" door
+"$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert len(r["trials"]) == 2 and r["plans_left_of_centre"] <= r["plans_through_the_door"] <= r["solved"]' \
+  "$dir/door/door.json" && ok || bad "door.json holds the trials and the sides"
+expect_error "experiment door: start off the map" "must lie on the map" door --start 9,1,0
+expect_error "experiment door: malformed door" "--door needs 2 comma-separated numbers" door --door 1
 expect_success "baseline fits on the rover data" "$lmp" baseline --data "$models/../data/rover" --out "$dir/geo.json"
 grep -q "evaluation: 7500 motions: AUC 0\.[89]" "$dir/out" && ok || bad "baseline reports its evaluation AUC ($(cat "$dir/out"))"
 expect_success "experiment with the baseline" experiment --baseline "$dir/geo.json"

@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+#pragma once
+
+// What lmp plan, lmp execute and the experiments share: maps and numbers from the options,
+// start noise, runs as JSON.
+
+#include <nlohmann/json.hpp>
+
+#include <charconv>
+#include <string>
+#include <vector>
+
+#include <lmp/random.hpp>
+#include <lmp/sim/execution.hpp>
+#include <lmp/terrain/heightmap_io.hpp>
+
+#include "cli.hpp"
+
+namespace lmp::cli {
+
+// How far each run's start is moved from the plan's start, uniformly in each coordinate, so
+// that runs of one plan differ as a real robot's would (defaults per setup).
+struct StartNoise {
+  double position = 0, heading = 0;
+};
+
+/// The noise from --position-noise and --heading-noise, defaults per setup: 2 cm and 2 degrees
+/// for the rover (it settles where it is put), 2 mm and 1 degree for the diffdrive.
+inline StartNoise start_noise(const Command& c, bool rover) {
+  StartNoise n = rover ? StartNoise{0.02, 0.035} : StartNoise{0.002, 0.0175};
+  if (c.is_set("position-noise")) n.position = c.real("position-noise");
+  if (c.is_set("heading-noise")) n.heading = c.real("heading-noise");
+  if (!(n.position >= 0 && n.heading >= 0 && std::isfinite(n.position + n.heading))) {
+    c.fail("--position-noise and --heading-noise must be finite and not negative");
+  }
+  return n;
+}
+
+inline Pose2<double> jittered(const Pose2<double>& q, const StartNoise& noise, Rng& rng) {
+  return {q.x + uniform(rng, -noise.position, noise.position), q.y + uniform(rng, -noise.position, noise.position),
+          wrap_angle(q.theta + uniform(rng, -noise.heading, noise.heading))};
+}
+
+inline nlohmann::json run_json(const sim::PlanRun& run) {
+  nlohmann::json segments = nlohmann::json::array();
+  for (const auto& s : run.segments) {
+    segments.push_back({{"success", s.success},
+                        {"failure", data::failure_names[std::size_t(s.failure)]},
+                        {"duration", s.duration},
+                        {"end", {s.end.x, s.end.y, s.end.theta}}});
+  }
+  return {{"success", run.success()}, {"duration", run.duration()}, {"segments", segments}};
+}
+
+inline Heightmap read_map(const Command& c) {
+  return read_heightmap(c.text("map"), {.resolution = c.positive("resolution"), .height_scale = c.positive("height-scale")});
+}
+
+// "x,y" or "x,y,theta" as numbers; `what` names the option in errors.
+inline std::vector<double> numbers(const Command& c, const std::string& option, std::size_t min_count, std::size_t max_count) {
+  const std::string text = c.text(option);
+  std::vector<double> values;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t end = std::min(text.find(',', begin), text.size());
+    double v = 0;
+    const auto [ptr, ec] = std::from_chars(text.data() + begin, text.data() + end, v);
+    if (ec != std::errc() || ptr != text.data() + end || !std::isfinite(v)) {
+      c.fail("--" + option + " needs finite numbers separated by commas, got '" + text + "'");
+    }
+    values.push_back(v);
+    begin = end + 1;
+  }
+  if (values.size() < min_count || values.size() > max_count) {
+    c.fail("--" + option + " needs " + (min_count == max_count ? std::to_string(min_count)
+                                                              : std::to_string(min_count) + " or " + std::to_string(max_count)) +
+           " comma-separated numbers, got '" + text + "'");
+  }
+  return values;
+}
+
+}  // namespace lmp::cli
