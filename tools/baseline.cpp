@@ -10,41 +10,14 @@
 #include <vector>
 
 #include <lmp/data/dataset.hpp>
-#include <lmp/detail/file.hpp>
-#include <lmp/detail/json.hpp>
 #include <lmp/eval/metrics.hpp>
+#include <lmp/io/geometric_json.hpp>
 #include <lmp/io/plan_json.hpp>
 #include <lmp/model/geometric_model.hpp>
 
 #include "commands.hpp"
 
 namespace lmp::cli {
-
-GeometricParameters read_geometric_parameters(const std::string& path) {
-  const auto bytes = detail::read_file(path);
-  const nlohmann::json j = detail::parse_json({reinterpret_cast<const char*>(bytes.data()), bytes.size()}, path);
-  GeometricParameters p;
-  const auto numbers = [&](const char* key, auto& out) {
-    const auto it = j.is_object() ? j.find(key) : j.end();
-    if (it == j.end() || !it->is_array() || it->size() != out.size()) {
-      throw Error(path + ": \"" + key + "\" must be an array of " + std::to_string(out.size()) + " numbers");
-    }
-    for (std::size_t i = 0; i < out.size(); ++i) {
-      if (!(*it)[i].is_number() || !std::isfinite((*it)[i].get<double>())) {
-        throw Error(path + ": \"" + key + "\" holds something that is not a finite number");
-      }
-      out[i] = (*it)[i].get<double>();
-    }
-  };
-  const auto radius = j.is_object() ? j.find("footprint_radius") : j.end();
-  if (radius == j.end() || !radius->is_number() || !(radius->get<double>() > 0) || !std::isfinite(radius->get<double>())) {
-    throw Error(path + ": \"footprint_radius\" must be a positive number of metres");
-  }
-  p.footprint_radius = radius->get<double>();
-  numbers("success", p.success);
-  numbers("duration", p.duration);
-  return p;
-}
 
 namespace {
 

@@ -6,10 +6,6 @@
 // a run function that returns the exit status.
 #include "cli.hpp"
 
-namespace lmp {
-struct GeometricParameters;
-}
-
 namespace lmp::cli {
 
 Command plan_command();
@@ -38,7 +34,5 @@ int run_door(const Command& c);
 
 Command baseline_command();
 int run_baseline(const Command& c);
-/// The geometric baseline's parameters from lmp baseline's output. \throws lmp::Error.
-GeometricParameters read_geometric_parameters(const std::string& path);
 
 }  // namespace lmp::cli

@@ -16,6 +16,7 @@
 #include <lmp/cost/edge_costs.hpp>
 #include <lmp/eval/metrics.hpp>
 #include <lmp/eval/subpaths.hpp>
+#include <lmp/io/geometric_json.hpp>
 #include <lmp/io/plan_json.hpp>
 #include <lmp/model/geometric_model.hpp>
 #include <lmp/model/setups.hpp>
