@@ -6,11 +6,8 @@
 // often executed plans succeed against what they predicted, and which side of the opening the
 // robot, with its arm on the right, keeps to.
 
-#include <atomic>
 #include <iostream>
 #include <memory>
-#include <mutex>
-#include <thread>
 #include <vector>
 
 #include <lmp/cost/edge_costs.hpp>
@@ -22,7 +19,6 @@
 #include <lmp/viz/plan_picture.hpp>
 
 #include "commands.hpp"
-#include "progress.hpp"
 #include "runs.hpp"
 
 namespace lmp::cli {
@@ -95,44 +91,24 @@ int run_door(const Command& c) {
   const Setup::Model model(net, map, Setup::geometry);
   const Setup::System system(Setup::Space(Box<double, 2>(map->origin(), map->origin() + map->extent()), Setup::heading_weight));
   std::vector<DoorTrial> trials(n);
-  std::atomic<std::size_t> next{0};
-  std::mutex progress;
   ProgressBar bar("plans", n);
-  std::exception_ptr failure;
-  const auto worker = [&] {
-    try {
-      for (std::size_t i; (i = next++) < n;) {
-        Sst<Setup::System, Setup::Model, EdgeCount> sst(system, model, {},
-                                                        {.tau = Setup::tau, .seed = seed + i, .budget = {.max_wall_seconds = seconds}});
-        const auto plan = sst.solve({start[0], start[1], start[2]}, {{goal[0], goal[1], 0}, Setup::goal_tolerance});
-        DoorTrial& t = trials[i];
-        t.solved = plan.solved;
-        if (plan.solved) {
-          t.predicted = plan.success_probability();
-          t.states = plan.states;
-          t.crosses = crossing(plan.states, door[0], door[1], t.left_offset);
-          for (std::size_t r = 0; r < runs; ++r) {
-            Rng rng(seed ^ (0x9e3779b97f4a7c15ull * (i * runs + r + 1)));
-            t.successes += sim::execute_controls(simulator, jittered(plan.states.front(), noise, rng),
-                                                 plan.controls, UnicycleLimits{}.duration)
-                               .success();
-          }
-        }
-        const std::lock_guard lock(progress);
-        bar.add(1);
-      }
-    } catch (...) {
-      const std::lock_guard lock(progress);
-      if (!failure) failure = std::current_exception();
-      next = n;
+  parallel_for(n, threads, bar, [] { return 0; }, [&](std::size_t i, int) {
+    Sst<Setup::System, Setup::Model, EdgeCount> sst(system, model, {},
+                                                    {.tau = Setup::tau, .seed = seed + i, .budget = {.max_wall_seconds = seconds}});
+    const auto plan = sst.solve({start[0], start[1], start[2]}, {{goal[0], goal[1], 0}, Setup::goal_tolerance});
+    DoorTrial& t = trials[i];
+    t.solved = plan.solved;
+    if (!plan.solved) return;
+    t.predicted = plan.success_probability();
+    t.states = plan.states;
+    t.crosses = crossing(plan.states, door[0], door[1], t.left_offset);
+    for (std::size_t r = 0; r < runs; ++r) {
+      Rng rng(seed ^ (0x9e3779b97f4a7c15ull * (i * runs + r + 1)));
+      t.successes += sim::execute_controls(simulator, jittered(plan.states.front(), noise, rng), plan.controls,
+                                           UnicycleLimits{}.duration)
+                         .success();
     }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  bar.finish();
-  if (failure) std::rethrow_exception(failure);
+  });
 
   nlohmann::json plans = nlohmann::json::array();
   std::size_t solved = 0, crossing_left = 0, crossing = 0, successes = 0;

@@ -4,13 +4,10 @@
 // lmp execute: runs a plan in its setup's simulator; lmp experiment paths: the paper's path
 // experiments (random start/goal pairs planned, executed, and the sub-path analysis).
 
-#include <atomic>
 #include <iostream>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <lmp/cost/edge_costs.hpp>
@@ -373,38 +370,19 @@ int run_experiment(const Command& c) {
   Rng rng(seed);
   const auto pairs = random_pairs(*map, allowed, n, c.positive("min-distance"), rng);
   std::vector<PathTrial> cnn(n), geometric(n);
-  std::atomic<std::size_t> next{0};
-  std::mutex progress;
   ProgressBar bar("pairs", n);
-  std::exception_ptr failure;
-  const auto worker = [&] {
-    try {
-      sim::RoverSimulator simulator(*map);
-      for (std::size_t i; (i = next++) < n;) {
-        const auto& [start, goal] = pairs[i];
-        const double heading = std::atan2(goal.y() - start.y(), goal.x() - start.x());  // the rover faces the goal
-        const Rng noise(seed ^ (0x9e3779b97f4a7c15ull * (i + 1)));  // the same start for both models
-        cnn[i] = plan_and_run(Setup::Model(net, map, Setup::geometry, {.heading = heading}), *map, simulator, start, goal,
-                              heading, seconds, seed + i, noise);
-        if (baseline) {
-          geometric[i] = plan_and_run(GeometricModel(traversability, *baseline, heading), *map, simulator, start, goal,
-                                      heading, seconds, seed + i, noise);
-        }
-        const std::lock_guard lock(progress);
-        bar.add(1);
-      }
-    } catch (...) {
-      const std::lock_guard lock(progress);
-      if (!failure) failure = std::current_exception();
-      next = n;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  bar.finish();
-  if (failure) std::rethrow_exception(failure);
+  parallel_for(n, threads, bar, [&] { return std::make_unique<sim::RoverSimulator>(*map); },
+               [&](std::size_t i, std::unique_ptr<sim::RoverSimulator>& simulator) {
+                 const auto& [start, goal] = pairs[i];
+                 const double heading = std::atan2(goal.y() - start.y(), goal.x() - start.x());  // facing the goal
+                 const Rng noise(seed ^ (0x9e3779b97f4a7c15ull * (i + 1)));  // the same start for both models
+                 cnn[i] = plan_and_run(Setup::Model(net, map, Setup::geometry, {.heading = heading}), *map, *simulator,
+                                       start, goal, heading, seconds, seed + i, noise);
+                 if (baseline) {
+                   geometric[i] = plan_and_run(GeometricModel(traversability, *baseline, heading), *map, *simulator,
+                                               start, goal, heading, seconds, seed + i, noise);
+                 }
+               });
 
   const std::filesystem::path dir = c.text("out");
   std::filesystem::create_directories(dir);
