@@ -51,7 +51,6 @@ sim::PlanRun run_diffdrive(const sim::DiffDriveSimulator& simulator, const PlanF
   return sim::execute_controls(simulator, jittered(plan.states.front(), noise, rng), controls, UnicycleLimits{}.duration);
 }
 
-
 #ifndef LMP_HAVE_MUJOCO
 [[noreturn]] void no_mujoco(const Command& c) {
   c.fail("this lmp was built without MuJoCo, which the rover needs: run scripts/setup, then build again");
