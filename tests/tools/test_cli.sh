@@ -124,8 +124,8 @@ if plan["solved"]:
     assert abs(p - plan["success_probability"]) < 1e-9 * max(p, 1e-300)
     assert len(plan["states"]) == len(plan["edges"]) + 1 and all(len(s) == 3 for s in plan["states"])
 PY
-plan_rover --seed 5 --iterations 300 >/dev/null 2>&1; cp "$dir/plan.json" "$dir/first.json"
-plan_rover --seed 5 --iterations 300 >/dev/null 2>&1
+plan_rover --seed 5 --iterations 300 --time 1000 >/dev/null 2>&1; cp "$dir/plan.json" "$dir/first.json"
+plan_rover --seed 5 --iterations 300 --time 1000 >/dev/null 2>&1
 "$lmp_python" -c 'import json,sys; a,b=(json.load(open(f)) for f in sys.argv[1:]); [d["stats"].pop(k) for d in (a,b) for k in ("seconds","first_solution_seconds","cost_trace")]; sys.exit(a!=b)' \
   "$dir/first.json" "$dir/plan.json" && ok || bad "the same seed and iteration budget give the same plan"
 "$lmp" terrain --family bumps --size 1 --cells 160 --max-height 0.02 --out "$dir/flat.npy" >/dev/null
