@@ -172,11 +172,11 @@ std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> random_pairs(const Heig
 // size whose non-zero pixels allow starts and goals; never within the rover's map margin.
 std::vector<bool> read_mask(const Command& c, const Heightmap& map) {
   std::vector<bool> allowed(std::size_t(map.rows() * map.cols()));
-  const double border = RoverSetup::map_margin;
+  const Box<double, 2> inside = rover_planning_box(map);
   for (Eigen::Index r = 0; r < map.rows(); ++r) {
     for (Eigen::Index col = 0; col < map.cols(); ++col) {
-      const Eigen::Vector2d p = map.resolution() * Eigen::Vector2d(double(col) + 0.5, double(r) + 0.5);
-      allowed[std::size_t(r * map.cols() + col)] = (p.array() > border).all() && (p.array() < map.extent().array() - border).all();
+      const Eigen::Vector2d p = map.origin() + map.resolution() * Eigen::Vector2d(double(col) + 0.5, double(r) + 0.5);
+      allowed[std::size_t(r * map.cols() + col)] = inside.contains(p);
     }
   }
   if (!c.is_set("mask")) return allowed;
@@ -244,16 +244,8 @@ nlohmann::json analyse(const std::vector<PathTrial>& trials, const Heightmap& ma
   }
   const auto table = calibration(sub_p, sub_ok, 20);
   double worst_gap = 0;  // in bins of >= 50 sub-paths
-  nlohmann::json bins = nlohmann::json::array();
   for (const auto& b : table) {
     if (b.count >= 50) worst_gap = std::max(worst_gap, std::abs(b.observed - b.mean_predicted));
-    bins.push_back({{"lower", b.lower}, {"upper", b.upper}, {"count", b.count}, {"mean_predicted", b.mean_predicted},
-                    {"observed", b.observed}});
-  }
-  nlohmann::json duration_bins = nlohmann::json::array();
-  for (const auto& b : binned_regression(sub_predicted_duration, sub_duration, 3.0)) {
-    duration_bins.push_back({{"lower", b.lower}, {"upper", b.upper}, {"count", b.count},
-                             {"mean_predicted", b.mean_predicted}, {"mean_true", b.mean_true}, {"sd_true", b.sd_true}});
   }
   const auto row = [](const std::vector<double>& p, const std::vector<bool>& ok) {
     std::size_t positives = 0;
@@ -280,10 +272,10 @@ nlohmann::json analyse(const std::vector<PathTrial>& trials, const Heightmap& ma
           {"executed_success_rate", solved ? double(succeeded) / double(solved) : 0.0},
           {"mean_duration_of_successful_paths", succeeded ? executed_time / double(succeeded) : 0.0},
           {"table_1", {{"motions", row(motion_p, motion_ok)}, {"paths", row(path_p, path_ok)}, {"sub_paths", row(sub_p, sub_ok)}}},
-          {"sub_path_calibration", bins},
+          {"sub_path_calibration", calibration_json(table)},
           {"sub_path_ece", expected_calibration_error(table)},
           {"sub_path_worst_gap_in_bins_of_50", worst_gap},
-          {"sub_path_durations", duration_bins},
+          {"sub_path_durations", regression_json(binned_regression(sub_predicted_duration, sub_duration, 3.0))},
           {"paths", paths}};
 }
 
@@ -304,9 +296,7 @@ PathTrial plan_and_run(const Model& model, const Heightmap& map, sim::RoverSimul
                        const Eigen::Vector2d& start, const Eigen::Vector2d& goal, double heading, double seconds,
                        std::uint64_t seed, Rng noise) {
   using Setup = RoverSetup;
-  const Eigen::Vector2d margin = Eigen::Vector2d::Constant(Setup::map_margin);
-  RrtStar<Setup::Space, Model, SurvivalRisk> planner(
-      Setup::Space(Box<double, 2>(map.origin() + margin, map.origin() + map.extent() - margin)), model, {},
+  RrtStar<Setup::Space, Model, SurvivalRisk> planner(Setup::Space(rover_planning_box(map)), model, {},
       {.range = Setup::range, .tau = Setup::tau, .seed = seed, .budget = {.max_wall_seconds = seconds}});
   const auto plan = planner.solve(start, {goal, Setup::goal_tolerance});
   PathTrial t;

@@ -18,6 +18,7 @@
 
 #include "commands.hpp"
 #include "progress.hpp"
+#include "runs.hpp"
 
 namespace lmp::cli {
 namespace {
@@ -127,19 +128,9 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
   }
   const auto table = calibration(scores, labels, 20);
   const auto pr = precision_recall(scores, labels, tau);
-  nlohmann::json bins = nlohmann::json::array();
-  for (const auto& b : table) {
-    bins.push_back({{"lower", b.lower}, {"upper", b.upper}, {"count", b.count}, {"mean_predicted", b.mean_predicted},
-                    {"observed", b.observed}});
-  }
   // Durations in 1 s bins of prediction (the paper's plots), distances in 1 cm bins.
   const bool rover = d.manifest.setup == "rover";
   const double regression_bin = rover ? 1.0 : 0.01;
-  nlohmann::json regression_bins = nlohmann::json::array();
-  for (const auto& b : binned_regression(predicted, truth, regression_bin)) {
-    regression_bins.push_back({{"lower", b.lower}, {"upper", b.upper}, {"count", b.count},
-                               {"mean_predicted", b.mean_predicted}, {"mean_true", b.mean_true}, {"sd_true", b.sd_true}});
-  }
   const double auc = roc_auc(scores, labels);
   const double ece = expected_calibration_error(table);
   std::size_t positives = 0;
@@ -153,14 +144,14 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
                               {"loss", loss},
                               {"auc", auc},
                               {"ece", ece},
-                              {"calibration", bins},
+                              {"calibration", calibration_json(table)},
                               {"tau", tau},
                               {"precision", pr.precision},
                               {"recall", pr.recall},
                               {"regression_mae", labelled ? abs_error / double(labelled) : 0.0},
                               {"regression_labelled", labelled},
                               {"regression_bin_width", regression_bin},
-                              {"regression_bins", regression_bins}};
+                              {"regression_bins", regression_json(binned_regression(predicted, truth, regression_bin))}};
   write_json(c.text("out"), report);
   if (c.is_set("pictures")) {
     const std::filesystem::path dir = c.text("pictures");

@@ -87,8 +87,7 @@ int plan_rover(const Command& c, std::shared_ptr<const Heightmap> map, const Que
   using Setup = RoverSetup;
   const double range = c.positive("range");
   const Setup::Model model(load_network<Setup::Net>(c), map, Setup::geometry, {.heading = q.start.theta});
-  const Eigen::Vector2d margin = Eigen::Vector2d::Constant(Setup::map_margin);
-  const Box<double, 2> inside(map->origin() + margin, map->origin() + map->extent() - margin);
+  const Box<double, 2> inside = rover_planning_box(*map);
   for (const auto& [p, what] : {std::pair{q.start.position(), "start"}, std::pair{q.goal.position(), "goal"}}) {
     if (!inside.contains(p)) {
       c.fail(std::string("the rover's ") + what + " lies within " + std::to_string(Setup::map_margin) +

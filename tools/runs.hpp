@@ -15,7 +15,10 @@
 #include <thread>
 #include <vector>
 
+#include <lmp/eval/metrics.hpp>
+#include <lmp/model/setups.hpp>
 #include <lmp/random.hpp>
+#include <lmp/space/bounds.hpp>
 #include <lmp/sim/execution.hpp>
 #include <lmp/terrain/heightmap_io.hpp>
 
@@ -83,6 +86,30 @@ inline std::vector<double> numbers(const Command& c, const std::string& option, 
            " comma-separated numbers, got '" + text + "'");
   }
   return values;
+}
+
+/// The JSON forms of a calibration table and of a binned regression (lmp eval, the experiments).
+inline nlohmann::json calibration_json(const std::vector<CalibrationBin>& table) {
+  nlohmann::json bins = nlohmann::json::array();
+  for (const auto& b : table) {
+    bins.push_back({{"lower", b.lower}, {"upper", b.upper}, {"count", b.count}, {"mean_predicted", b.mean_predicted},
+                    {"observed", b.observed}});
+  }
+  return bins;
+}
+inline nlohmann::json regression_json(const std::vector<RegressionBin>& table) {
+  nlohmann::json bins = nlohmann::json::array();
+  for (const auto& b : table) {
+    bins.push_back({{"lower", b.lower}, {"upper", b.upper}, {"count", b.count}, {"mean_predicted", b.mean_predicted},
+                    {"mean_true", b.mean_true}, {"sd_true", b.sd_true}});
+  }
+  return bins;
+}
+
+/// Where rover plans may go: the map less RoverSetup::map_margin on every side.
+inline Box<double, 2> rover_planning_box(const Heightmap& map) {
+  const Eigen::Vector2d margin = Eigen::Vector2d::Constant(RoverSetup::map_margin);
+  return {map.origin() + margin, map.origin() + map.extent() - margin};
 }
 
 /// Runs job(i, state) for every i in [0, n) on `threads` threads, each taking the next i and
