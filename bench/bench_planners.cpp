@@ -96,8 +96,8 @@ struct RiskyDisc {
 // Burns `seconds` of this thread's CPU time (not wall time: the busy cost stays the same on a
 // loaded machine, like a network evaluation's).
 void spin(double seconds) {
-  const double end = lmp::detail::thread_cpu_seconds() + seconds;
-  while (lmp::detail::thread_cpu_seconds() < end) {
+  const double end = lmp::thread_cpu_seconds() + seconds;
+  while (lmp::thread_cpu_seconds() < end) {
   }
 }
 
@@ -155,9 +155,9 @@ void lmp_rrt(benchmark::State& state) {
     const std::size_t heap0 = heap_in_use;
     lmp::Rrt<lmp::R2Space<double>, Model, lmp::SurvivalRisk> planner(
         plane(), Model{}, {}, {.range = 0.45, .tau = 0.5, .budget = {.max_cpu_seconds = cpu_budget}});
-    const double cpu0 = lmp::detail::thread_cpu_seconds();
+    const double cpu0 = lmp::thread_cpu_seconds();
     const auto plan = planner.solve(start, {{5, 5}, 0.3});
-    report(state, plan.stats, lmp::detail::thread_cpu_seconds() - cpu0, plan.cost, heap_in_use - heap0);
+    report(state, plan.stats, lmp::thread_cpu_seconds() - cpu0, plan.cost, heap_in_use - heap0);
   }
 }
 
@@ -167,9 +167,9 @@ void lmp_rrt_star(benchmark::State& state) {
     const std::size_t heap0 = heap_in_use;
     lmp::RrtStar<lmp::R2Space<double>, Model, lmp::SurvivalRisk> planner(
         plane(), Model{}, {}, {.range = 0.45, .tau = 0.5, .budget = {.max_cpu_seconds = cpu_budget}});
-    const double cpu0 = lmp::detail::thread_cpu_seconds();
+    const double cpu0 = lmp::thread_cpu_seconds();
     const auto plan = planner.solve(start, goal);
-    report(state, plan.stats, lmp::detail::thread_cpu_seconds() - cpu0, plan.cost, heap_in_use - heap0);
+    report(state, plan.stats, lmp::thread_cpu_seconds() - cpu0, plan.cost, heap_in_use - heap0);
   }
 }
 
@@ -180,9 +180,9 @@ void lmp_sst(benchmark::State& state) {
     const std::size_t heap0 = heap_in_use;
     lmp::Sst<lmp::UnicycleSystem, Model, lmp::EdgeCount> planner(
         room(), Model{}, {}, {.controls = K, .tau = 0.5, .budget = {.max_cpu_seconds = cpu_budget}});
-    const double cpu0 = lmp::detail::thread_cpu_seconds();
+    const double cpu0 = lmp::thread_cpu_seconds();
     const auto plan = planner.solve(room_start, room_goal);
-    report(state, plan.stats, lmp::detail::thread_cpu_seconds() - cpu0, plan.cost, heap_in_use - heap0);
+    report(state, plan.stats, lmp::thread_cpu_seconds() - cpu0, plan.cost, heap_in_use - heap0);
   }
 }
 
@@ -197,9 +197,9 @@ State vec(const ob::State* s) {
 
 // Runs an OMPL planner for the CPU budget; returns the CPU seconds it took.
 double solve_for_cpu_budget(ob::Planner& planner) {
-  const double cpu0 = lmp::detail::thread_cpu_seconds();
-  planner.solve(ob::PlannerTerminationCondition([&] { return lmp::detail::thread_cpu_seconds() - cpu0 >= cpu_budget; }));
-  return lmp::detail::thread_cpu_seconds() - cpu0;
+  const double cpu0 = lmp::thread_cpu_seconds();
+  planner.solve(ob::PlannerTerminationCondition([&] { return lmp::thread_cpu_seconds() - cpu0 >= cpu_budget; }));
+  return lmp::thread_cpu_seconds() - cpu0;
 }
 
 // One full model call, counted.
@@ -404,9 +404,9 @@ void lmp_rrt_star_rovernet(benchmark::State& state) {
     lmp::RrtStar<Setup::Space, Setup::Model, lmp::SurvivalRisk> planner(
         plane(), Setup::Model(net, map, Setup::geometry), {},
         {.range = 0.45, .tau = 0.0, .budget = {.max_iterations = std::size_t(state.range(0))}});
-    const double cpu0 = lmp::detail::thread_cpu_seconds();
+    const double cpu0 = lmp::thread_cpu_seconds();
     const auto plan = planner.solve(start, {{9, 9}, 0.3});
-    const double cpu = lmp::detail::thread_cpu_seconds() - cpu0;
+    const double cpu = lmp::thread_cpu_seconds() - cpu0;
     report(state, plan.stats, cpu, plan.cost, heap_in_use - heap0);
     state.counters["cpu_s"] = cpu;
     state.counters["cpu_s/10k_nodes"] = cpu / double(plan.stats.tree_size) * 1e4;
@@ -425,9 +425,9 @@ void lmp_sst_diffdrivenet(benchmark::State& state) {
     lmp::Sst<Setup::System, Setup::Model, lmp::EdgeCount> planner(
         Setup::System(Setup::Space(lmp::Box<double, 2>({0, 0}, {5, 5}), Setup::heading_weight)),
         Setup::Model(net, map, Setup::geometry), {}, {.tau = 0.0, .budget = {.max_cpu_seconds = cpu_budget}});
-    const double cpu0 = lmp::detail::thread_cpu_seconds();
+    const double cpu0 = lmp::thread_cpu_seconds();
     const auto plan = planner.solve({1.5, 4.0, -1.5708}, {{4.0, 2.0, 0.0}, 0.1});
-    report(state, plan.stats, lmp::detail::thread_cpu_seconds() - cpu0, plan.cost, heap_in_use - heap0);
+    report(state, plan.stats, lmp::thread_cpu_seconds() - cpu0, plan.cost, heap_in_use - heap0);
   }
 }
 }  // namespace

@@ -47,7 +47,7 @@ struct Maze {
 };
 }  // namespace
 
-TEST_CASE("rrt solves a serpentine maze for at least 19 of 20 seeds within its budget") {
+TEST_CASE("rrt solves a serpentine maze for all 20 seeds within its iteration budget (the README's claim)") {
   int solved = 0;
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
     lmp::Rrt<lmp::R2Space<double>, Maze, lmp::PathLength> planner(lmp::test::disc_world_space(), {}, {},
@@ -64,5 +64,5 @@ TEST_CASE("rrt solves a serpentine maze for at least 19 of 20 seeds within its b
     CHECK(plan.cost > 4 * 7.0);  // four wall passages force at least ~7 m of travel each
   }
   MESSAGE("solved " << solved << " of 20");
-  CHECK(solved >= 19);
+  CHECK(solved == 20);
 }

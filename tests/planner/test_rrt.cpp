@@ -2,7 +2,6 @@
 // Copyright (c) 2026 the lmp authors
 #include <doctest/doctest.h>
 
-#include <chrono>
 
 #include <lmp/cost/edge_costs.hpp>
 #include <lmp/nearest/linear.hpp>
@@ -58,17 +57,15 @@ TEST_CASE("rrt: the same seed gives the same plan; the kd-tree and brute force a
   CHECK(other.solve({1, 1}, across).states != pa.states);
 }
 
-TEST_CASE("rrt: a 0.1 s budget on an unreachable goal returns in well under 1 s") {
+TEST_CASE("rrt: an unreachable goal ends the run at its budget, unsolved, with every candidate rejected") {
   // The goal lies inside the disc: no feasible edge reaches it.
   Planner planner(lmp::test::disc_world_space(), {}, {},
-                  {.budget = {.max_wall_seconds = 0.1, .stop_at_first_solution = true}});
-  const auto start = std::chrono::steady_clock::now();
+                  {.budget = {.max_iterations = 5000, .stop_at_first_solution = true}});
   const auto plan = planner.solve({1, 1}, {{5, 5}, 0.3});
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   CHECK_FALSE(plan.solved);
-  CHECK(seconds < 1.0);
-  CHECK(plan.stats.iterations > 0);
+  CHECK(plan.stats.iterations == 5000);
   CHECK(plan.stats.rejected_infeasible > 0);
+  for (const auto& e : planner.tree_edges()) CHECK((e.to - Eigen::Vector2d(5, 5)).norm() > 2);
 }
 
 TEST_CASE("rrt: bad parameters, starts and goals raise lmp::Error") {

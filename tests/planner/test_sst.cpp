@@ -2,7 +2,6 @@
 // Copyright (c) 2026 the lmp authors
 #include <doctest/doctest.h>
 
-#include <chrono>
 #include <cmath>
 
 #include <lmp/cost/edge_costs.hpp>
@@ -138,10 +137,9 @@ TEST_CASE("sst: an anytime plan improves with iterations; the same seed gives th
 
 TEST_CASE("sst: a closed wall leaves the goal unreached; bad parameters raise lmp::Error") {
   const auto system = lmp::test::room_system();
-  Planner closed(system, {.opening = 0}, {}, {.budget = {.max_wall_seconds = 0.2}});
-  const auto t0 = std::chrono::steady_clock::now();
+  Planner closed(system, {.opening = 0}, {}, {.budget = {.max_iterations = 5000}});
   const auto plan = closed.solve(start, across);
-  CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 1.0);
+  CHECK(plan.stats.iterations == 5000);
   CHECK_FALSE(plan.solved);
   CHECK(plan.stats.rejected_infeasible > 0);
   for (const auto& e : closed.tree_edges()) CHECK(e.to.y < 1.0);

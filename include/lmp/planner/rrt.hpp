@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -59,7 +60,7 @@ class Rrt {
     tree.clear();
     Plan<State> plan;
     PlannerStats& stats = plan.stats;
-    detail::BudgetClock clock(params_.budget);
+    detail::BudgetTracker clock(params_.budget);
     const auto add = [&](const State& q, std::size_t parent, MotionEstimate e, double edge_cost, double cost) {
       tree.push_back({q, parent, e, edge_cost, cost, std::nullopt});
       nearest.add(q);
@@ -68,7 +69,11 @@ class Rrt {
     add(start, 0, {1, 0}, 0, 0);
     std::optional<std::size_t> reached;
     if (reaches(space_, goal, start)) reached = 0;
-    while (!clock.exhausted(stats.iterations, reached.has_value())) {
+    const auto progress = [&] {
+      return PlanningProgress{.iterations = stats.iterations, .tree_size = tree.size(),
+                              .best_cost = reached ? tree[*reached].cost : std::numeric_limits<double>::infinity()};
+    };
+    while (!clock.exhausted(progress())) {
       ++stats.iterations;
       const State sample = uniform01(rng) < params_.goal_bias ? goal.state : space_.sample(rng);
       const std::size_t from = nearest.nearest(sample);
@@ -96,6 +101,7 @@ class Rrt {
     }
     stats.tree_size = tree.size();
     stats.seconds = clock.wall_seconds();
+    clock.finish(progress());
     if (reached) detail::extract_path(tree, *reached, plan);
     return plan;
   }

@@ -63,7 +63,7 @@ class RrtStar {
     tree_.clear();
     Plan<State> plan;
     PlannerStats& stats = plan.stats;
-    detail::BudgetClock clock(params_.budget);
+    detail::BudgetTracker clock(params_.budget);
     add(nearest, start, 0, {1, 0}, 0, 0);
     std::vector<std::size_t> goal_nodes;
     if (reaches(space_, goal, start)) goal_nodes.push_back(0);
@@ -72,7 +72,8 @@ class RrtStar {
     std::vector<State> targets;
     std::vector<MotionEstimate> estimates;
     constexpr double d = S::dimension;
-    while (!clock.exhausted(stats.iterations, !goal_nodes.empty())) {
+    const auto progress = [&] { return PlanningProgress{.iterations = stats.iterations, .tree_size = tree_.size(), .best_cost = best}; };
+    while (!clock.exhausted(progress())) {
       ++stats.iterations;
       const State sample = uniform01(rng) < params_.goal_bias ? goal.state : space_.sample(rng);
       const std::size_t closest = nearest.nearest(sample);
@@ -142,6 +143,7 @@ class RrtStar {
     }
     stats.tree_size = tree_.size();
     stats.seconds = clock.wall_seconds();
+    clock.finish(progress());
     if (!goal_nodes.empty()) {
       std::size_t end = goal_nodes.front();
       for (const std::size_t g : goal_nodes) {

@@ -80,7 +80,7 @@ class Sst {
     witness_rep_.clear();
     ControlPlan<State, Control> best;
     PlannerStats stats;
-    detail::BudgetClock clock(params_.budget);
+    detail::BudgetTracker clock(params_.budget);
 
     add_node(active, {.state = start, .parent = 0});
     witnesses.add(start);
@@ -98,7 +98,10 @@ class Sst {
     std::vector<Control> controls(params_.controls);
     std::vector<State> ends(params_.controls);
     std::vector<MotionEstimate> estimates(params_.controls);
-    while (!clock.exhausted(stats.iterations, best.solved)) {
+    const auto progress = [&] {
+      return PlanningProgress{.iterations = stats.iterations, .tree_size = tree_.size() - free_.size(), .best_cost = best.cost};
+    };
+    while (!clock.exhausted(progress())) {
       ++stats.iterations;
       const State sample = uniform01(rng) < params_.goal_bias ? goal.state : space.sample(rng);
       const std::size_t from = select(active, sample, near);
@@ -149,6 +152,7 @@ class Sst {
     }
     stats.tree_size = tree_.size() - free_.size();
     stats.seconds = clock.wall_seconds();
+    clock.finish(progress());
     best.stats = stats;
     return best;
   }
