@@ -1,21 +1,19 @@
-# Small programs for users to read and copy; CTest runs each with a small budget and checks what
-# it prints.
-function(lmp_add_example name folder)
+# Small programs for users to read and copy. CTest runs each with an iteration budget known to
+# solve (seed 1; the time limit only guards against a hang) and passes it only if it exits with
+# 0 and prints the path (expect_output.sh); "no path found" exits with 3.
+function(lmp_add_example name folder pattern)
   add_executable(lmp_example_${name} ${folder}/main.cpp)
   target_link_libraries(lmp_example_${name} PRIVATE lmp::lmp lmp_warnings)
   if(LMP_BUILD_TESTS)
-    add_test(NAME "examples: ${name}" COMMAND lmp_example_${name} ${ARGN})
+    add_test(NAME "examples: ${name}"
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_output.sh "${pattern}" $<TARGET_FILE:lmp_example_${name}> ${ARGN})
   endif()
 endfunction()
 
-lmp_add_example(terrain_patch 01_terrain_patch)
-lmp_add_example(rrt_star_analytic 02_rrt_star_analytic 0.5)
+lmp_add_example(terrain_patch 01_terrain_patch "^heights -?[0-9.]+ \\.\\. [0-9.]+ m relative to the robot$")
+lmp_add_example(rrt_star_analytic 02_rrt_star_analytic "^path of [0-9]+ motions: success probability 0\\.[0-9]+" 600 3000)
 set(lmp_models ${CMAKE_CURRENT_SOURCE_DIR}/../models)  # the shipped, trained networks
-lmp_add_example(sst_diffdrive 03_sst_diffdrive 1 ${lmp_models}/diffdrive.safetensors)
-lmp_add_example(rrt_star_rover 04_rrt_star_rover 1 ${lmp_models}/rover.safetensors)
-if(LMP_BUILD_TESTS)
-  set_tests_properties("examples: terrain_patch" PROPERTIES PASS_REGULAR_EXPRESSION "patch at")
-  set_tests_properties("examples: rrt_star_analytic" PROPERTIES PASS_REGULAR_EXPRESSION "configuration: .*path of")
-  set_tests_properties("examples: sst_diffdrive" PROPERTIES PASS_REGULAR_EXPRESSION "configuration: .*trained weights.*iterations")
-  set_tests_properties("examples: rrt_star_rover" PROPERTIES PASS_REGULAR_EXPRESSION "configuration: .*trained weights.*iterations")
-endif()
+lmp_add_example(sst_diffdrive 03_sst_diffdrive "^path of [0-9]+ controls: success probability 0\\.9"
+                600 ${lmp_models}/diffdrive.safetensors 20000)
+lmp_add_example(rrt_star_rover 04_rrt_star_rover "^path of [0-9]+ motions: success probability 0\\.[0-9]+"
+                600 ${lmp_models}/rover.safetensors 2000)

@@ -2,6 +2,10 @@ find_package(doctest 2.4 REQUIRED)   # Debian: doctest-dev
 
 add_library(lmp_test_main OBJECT main.cpp)
 target_link_libraries(lmp_test_main PUBLIC doctest::doctest)
+target_include_directories(lmp_test_main PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# Tests that skip part of themselves for a missing optional dependency exit with 77
+# (fixtures/skip.hpp): CTest reports them as skipped, and scripts/test fails on any skip.
+set(LMP_SKIP_RETURN_CODE 77)
 
 # One executable per folder of the library, so that areas build in parallel and fail apart.
 function(lmp_add_test_folder folder)
@@ -11,7 +15,7 @@ function(lmp_add_test_folder folder)
   target_include_directories(lmp_tests_${folder} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   # One CTest test per folder; doctest reports each failing case and its captured values.
   add_test(NAME "${folder}" COMMAND lmp_tests_${folder})
-  set_tests_properties("${folder}" PROPERTIES ENVIRONMENT "${ARGN}")
+  set_tests_properties("${folder}" PROPERTIES ENVIRONMENT "${ARGN}" SKIP_RETURN_CODE ${LMP_SKIP_RETURN_CODE})
 endfunction()
 
 # Debian's numpy lives with Debian's python; prefer it over any other python3 on PATH.
@@ -36,7 +40,12 @@ if(mujoco_FOUND)
   add_executable(lmp_tests_mujoco sim/rover_test.cpp sim/diffdrive_mujoco_test.cpp)
   target_link_libraries(lmp_tests_mujoco PRIVATE lmp::lmp lmp_warnings lmp_test_main mujoco::mujoco)
   add_test(NAME "sim: MuJoCo rover and diffdrive cross-check" COMMAND lmp_tests_mujoco)
+else()
+  # Without MuJoCo the test is still listed, as skipped, so that a build that lost it shows.
+  add_test(NAME "sim: MuJoCo rover and diffdrive cross-check"
+           COMMAND bash -c "echo 'MuJoCo not found (Debian: libmujoco-dev): not built'; exit ${LMP_SKIP_RETURN_CODE}")
 endif()
+set_tests_properties("sim: MuJoCo rover and diffdrive cross-check" PROPERTIES SKIP_RETURN_CODE ${LMP_SKIP_RETURN_CODE})
 add_executable(lmp_tests_no_allocation nn/no_allocation.cpp)
 target_link_libraries(lmp_tests_no_allocation PRIVATE lmp::lmp lmp_warnings)
 add_test(NAME "nn: evaluations allocate nothing" COMMAND lmp_tests_no_allocation)
@@ -55,6 +64,7 @@ set_tests_properties("nn: mismatched layers do not compile" PROPERTIES
 if(TARGET lmp_cli)
   add_test(NAME "tools: lmp command line" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_cli.sh
                                                   $<TARGET_FILE:lmp_cli> ${LMP_DEBIAN_PYTHON})
+  set_tests_properties("tools: lmp command line" PROPERTIES SKIP_RETURN_CODE ${LMP_SKIP_RETURN_CODE})
   # lmp predict against PyTorch (Debian python3-torch, installed by scripts/setup).
   add_test(NAME "nn: agreement with PyTorch"
            COMMAND ${LMP_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/nn/torch_agreement.py $<TARGET_FILE:lmp_cli>)

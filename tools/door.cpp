@@ -65,6 +65,7 @@ Command door_command() {
       .option("plans", "N", "plans, one per seed", "10")
       .option("runs", "R", "executions of each plan", "20")
       .option("time", "S", "planning time per plan, seconds", "10")
+      .option("iterations", "N", "planning iterations per plan (default: none; alone: reproducible plans)")
       .option("threads", "T", "plans made at once", "1")
       .option("seed", "N", "first seed", "0")
       .option("position-noise", "M", "start position noise of each run, +- metres", "0.002")
@@ -84,7 +85,7 @@ int run_door(const Command& c) {
   }
   const std::size_t n = std::size_t(c.count("plans", 100'000)), runs = std::size_t(c.count("runs", 100'000));
   const int threads = int(c.count("threads", 256));
-  const double seconds = c.positive("time");
+  const Budget budget = planning_budget(c);
   const std::uint64_t seed = c.seed("seed");
   const StartNoise noise = start_noise(c, false);
   const sim::DiffDriveSimulator simulator(*map);
@@ -94,7 +95,7 @@ int run_door(const Command& c) {
   ProgressBar bar("plans", n);
   parallel_for(n, threads, bar, [] { return 0; }, [&](std::size_t i, int) {
     Sst<Setup::System, Setup::Model, EdgeCount> sst(system, model, {},
-                                                    {.tau = Setup::tau, .seed = seed + i, .budget = {.max_wall_seconds = seconds}});
+                                                    {.tau = Setup::tau, .seed = seed + i, .budget = budget});
     const auto plan = sst.solve({start[0], start[1], start[2]}, {{goal[0], goal[1], 0}, Setup::goal_tolerance});
     DoorTrial& t = trials[i];
     t.solved = plan.solved;
@@ -143,7 +144,8 @@ int run_door(const Command& c) {
                                  {"weights", c.text("weights")},
                                  {"plans", n},
                                  {"runs_per_plan", runs},
-                                 {"planning_seconds", seconds},
+                                 {"planning_seconds", budget.max_wall_seconds},
+                                 {"planning_iterations", budget_iterations_json(budget)},
                                  {"solved", solved},
                                  {"mean_predicted_success", mean_predicted},
                                  {"observed_success", observed},

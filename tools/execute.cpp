@@ -293,11 +293,11 @@ void print_summary(const std::string& name, const nlohmann::json& r, std::size_t
 // when it finds a path, drives it in the simulator from a start moved by `noise`.
 template <class Model>
 PathTrial plan_and_run(const Model& model, const Heightmap& map, sim::RoverSimulator& simulator,
-                       const Eigen::Vector2d& start, const Eigen::Vector2d& goal, double heading, double seconds,
+                       const Eigen::Vector2d& start, const Eigen::Vector2d& goal, double heading, const Budget& budget,
                        std::uint64_t seed, Rng noise) {
   using Setup = RoverSetup;
   RrtStar<Setup::Space, Model, SurvivalRisk> planner(Setup::Space(rover_planning_box(map)), model, {},
-      {.range = Setup::range, .tau = Setup::tau, .seed = seed, .budget = {.max_wall_seconds = seconds}});
+      {.range = Setup::range, .tau = Setup::tau, .seed = seed, .budget = budget});
   const auto plan = planner.solve(start, {goal, Setup::goal_tolerance});
   PathTrial t;
   t.solved = plan.solved;
@@ -330,6 +330,7 @@ Command experiment_command() {
       .option("pairs", "N", "start/goal pairs", "100")
       .option("min-distance", "M", "least distance between start and goal", "3")
       .option("time", "S", "planning time per pair, seconds", "10")
+      .option("iterations", "N", "planning iterations per pair (default: none; alone: reproducible plans)")
       .option("threads", "T", "pairs planned and executed at once", "1")
       .option("seed", "N", "random seed of the pairs and planners", "0")
       .required("out", "DIR", "directory for experiment.json and the pictures");
@@ -354,7 +355,7 @@ int run_experiment(const Command& c) {
   }
   const std::size_t n = std::size_t(c.count("pairs", 1'000'000));
   const int threads = int(c.count("threads", 256));
-  const double seconds = c.positive("time");
+  const Budget budget = planning_budget(c);
   const std::uint64_t seed = c.seed("seed");
   Rng rng(seed);
   const auto pairs = random_pairs(*map, allowed, n, c.positive("min-distance"), rng);
@@ -366,10 +367,10 @@ int run_experiment(const Command& c) {
                  const double heading = std::atan2(goal.y() - start.y(), goal.x() - start.x());  // facing the goal
                  const Rng noise(seed ^ (0x9e3779b97f4a7c15ull * (i + 1)));  // the same start for both models
                  cnn[i] = plan_and_run(Setup::Model(net, map, Setup::geometry, {.heading = heading}), *map, *simulator,
-                                       start, goal, heading, seconds, seed + i, noise);
+                                       start, goal, heading, budget, seed + i, noise);
                  if (baseline) {
                    geometric[i] = plan_and_run(GeometricModel(traversability, *baseline, heading), *map, *simulator,
-                                               start, goal, heading, seconds, seed + i, noise);
+                                               start, goal, heading, budget, seed + i, noise);
                  }
                });
 
@@ -381,7 +382,8 @@ int run_experiment(const Command& c) {
                         {"map", c.text("map")},
                         {"weights", c.text("weights")},
                         {"pairs", n},
-                        {"planning_seconds", seconds},
+                        {"planning_seconds", budget.max_wall_seconds},
+                        {"planning_iterations", budget_iterations_json(budget)},
                         {"seed", seed},
                         {"start_goal_pairs", pair_list},
                         {"cnn", analyse(cnn, *map, dir, "")}};

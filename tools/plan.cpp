@@ -177,10 +177,7 @@ int run_plan(const Command& c) {
                                            : (rover ? RoverSetup::goal_tolerance : DiffDriveSetup::goal_tolerance);
   q.tau = c.is_set("tau") ? c.real("tau") : (rover ? RoverSetup::tau : DiffDriveSetup::tau);
   if (!(q.tau > 0 && q.tau < 1)) c.fail("--tau must lie in (0, 1), got " + c.text("tau"));
-  q.budget.max_wall_seconds = c.positive("time");
-  if (c.is_set("iterations")) {
-    q.budget.max_iterations = c.count("iterations", std::int64_t(1) << 40);
-  }
+  q.budget = planning_budget(c);
   q.seed = c.seed("seed");
   return rover ? plan_rover(c, map, q) : plan_diffdrive(c, map, q);
 }

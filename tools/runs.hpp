@@ -10,6 +10,7 @@
 #include <atomic>
 #include <charconv>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -17,6 +18,7 @@
 
 #include <lmp/eval/metrics.hpp>
 #include <lmp/model/setups.hpp>
+#include <lmp/planner/budget.hpp>
 #include <lmp/random.hpp>
 #include <lmp/space/bounds.hpp>
 #include <lmp/sim/execution.hpp>
@@ -59,6 +61,19 @@ inline nlohmann::json run_json(const sim::PlanRun& run) {
                         {"end", {s.end.x, s.end.y, s.end.theta}}});
   }
   return {{"success", run.success()}, {"duration", run.duration()}, {"segments", segments}};
+}
+
+/// The planning budget from --time (wall-clock seconds) and --iterations (none by default):
+/// with both, whichever ends first; an iteration budget alone makes runs reproducible.
+inline Budget planning_budget(const Command& c) {
+  Budget b{.max_wall_seconds = c.positive("time")};
+  if (c.is_set("iterations")) b.max_iterations = std::size_t(c.count("iterations", std::int64_t(1) << 40));
+  return b;
+}
+
+/// The iteration budget in a report: null when there is none.
+inline nlohmann::json budget_iterations_json(const Budget& b) {
+  return b.max_iterations == std::numeric_limits<std::size_t>::max() ? nlohmann::json(nullptr) : nlohmann::json(b.max_iterations);
 }
 
 inline Heightmap read_map(const Command& c) {

@@ -6,7 +6,7 @@
 // of the map); the planner minimises the survival risk -log p, so the path it returns is the
 // one most likely to succeed, and its success probability is exp(-cost).
 //
-//   lmp_example_rrt_star_analytic [SECONDS]
+//   lmp_example_rrt_star_analytic [SECONDS [ITERATIONS]]   (whichever ends first; exit 3: no path)
 #include <lmp/cost/edge_costs.hpp>
 #include <lmp/planner/rrt_star.hpp>
 #include <lmp/space/r2.hpp>
@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 namespace {
 // A model needs Features (what it precomputes per tree node: nothing here), features(q) and
@@ -42,16 +43,17 @@ using Planner = lmp::RrtStar<Space, Model, Cost>;
 
 int main(int argc, char** argv) {
   const double seconds = argc > 1 ? std::atof(argv[1]) : 2.0;
+  const std::size_t iterations = argc > 2 ? std::size_t(std::atoll(argv[2])) : std::numeric_limits<std::size_t>::max();
   std::printf("configuration: RrtStar<R2Space, RiskyHill (analytic), SurvivalRisk>, range 0.45, tau 0.5, %.1f s\n",
               seconds);
   Planner planner(Space(lmp::Box<double, 2>({0, 0}, {10, 10})), Model{}, Cost{},
-                  {.range = 0.45, .tau = 0.5, .seed = 1, .budget = {.max_wall_seconds = seconds}});
+                  {.range = 0.45, .tau = 0.5, .seed = 1, .budget = {.max_iterations = iterations, .max_wall_seconds = seconds}});
   const auto plan = planner.solve({1, 1}, {{9, 9}, 0.3});
   const auto& s = plan.stats;
   std::printf("%zu iterations, %zu nodes, %zu estimates\n", s.iterations, s.tree_size, s.estimate_calls);
   if (!plan.solved) {
     std::printf("no path found\n");
-    return 1;
+    return 3;
   }
   std::printf("path of %zu motions: success probability %.3f, expected duration %.1f s\n", plan.estimates.size(),
               plan.success_probability(), plan.expected_duration());

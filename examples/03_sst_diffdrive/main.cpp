@@ -4,9 +4,11 @@
 // SST over SE(2) with the Mighty Thymio network of Guzzi et al. 2020: a differential-drive robot
 // plans through the door of a 5 m x 5 m room with unicycle controls held 1 s, keeping edges the
 // network deems safe (p > 0.98). Pass the shipped model, models/diffdrive.safetensors; without
-// weights the network is freshly initialised, and its estimates mean nothing.
+// weights the network is freshly initialised, and its estimates mean nothing. The budget is
+// SECONDS of wall time, or ITERATIONS if they end first (the same seed and iterations give the
+// same plan). Exits with 3 when no path was found.
 //
-//   lmp_example_sst_diffdrive [SECONDS [WEIGHTS.safetensors]]
+//   lmp_example_sst_diffdrive [SECONDS [WEIGHTS.safetensors [ITERATIONS]]]
 #include <lmp/cost/edge_costs.hpp>
 #include <lmp/model/setups.hpp>
 #include <lmp/nn/initialise.hpp>
@@ -16,6 +18,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 
 namespace {
@@ -25,6 +28,7 @@ using Planner = lmp::Sst<Setup::System, Setup::Model, lmp::EdgeCount>;
 
 int main(int argc, char** argv) try {
   const double seconds = argc > 1 ? std::atof(argv[1]) : 5.0;
+  const std::size_t iterations = argc > 3 ? std::size_t(std::atoll(argv[3])) : std::numeric_limits<std::size_t>::max();
   auto net = std::make_shared<Setup::Net>();
   if (argc > 2) {
     lmp::nn::load_weights(*net, argv[2]);
@@ -36,7 +40,7 @@ int main(int argc, char** argv) try {
   auto map = std::make_shared<const lmp::Heightmap>(lmp::door_map({}));
   const Setup::Model model(net, map, Setup::geometry);
   const Setup::System system(Setup::Space(lmp::Box<double, 2>({0, 0}, {5, 5}), Setup::heading_weight));
-  Planner planner(system, model, {}, {.tau = Setup::tau, .seed = 1, .budget = {.max_wall_seconds = seconds}});
+  Planner planner(system, model, {}, {.tau = Setup::tau, .seed = 1, .budget = {.max_iterations = iterations, .max_wall_seconds = seconds}});
   const auto plan = planner.solve({1.5, 4.0, -1.5708}, {{4.0, 2.0, 0.0}, 0.1});
   const auto& s = plan.stats;
   std::printf("%zu iterations, %zu live nodes (%zu pruned), %zu features and %zu head calls\n", s.iterations,
@@ -45,6 +49,7 @@ int main(int argc, char** argv) try {
     std::printf("path of %zu controls: success probability %.3f\n", plan.controls.size(), plan.success_probability());
   } else {
     std::printf("no path found within the budget\n");
+    return 3;
   }
 } catch (const std::exception& e) {
   std::fprintf(stderr, "error: %s\n", e.what());

@@ -5,9 +5,10 @@
 // in Guzzi et al. 2020 (Sec. V-A): the heading stays fixed, every motion goes to a target
 // 0.15-0.5 m away, and the path minimises the survival risk. Pass the shipped model,
 // models/rover.safetensors; without weights the network is freshly initialised, and its
-// estimates mean nothing.
+// estimates mean nothing. The budget is SECONDS of wall time, or ITERATIONS if they end first.
+// Exits with 3 when no path was found.
 //
-//   lmp_example_rrt_star_rover [SECONDS [WEIGHTS.safetensors]]
+//   lmp_example_rrt_star_rover [SECONDS [WEIGHTS.safetensors [ITERATIONS]]]
 #include <lmp/cost/edge_costs.hpp>
 #include <lmp/model/setups.hpp>
 #include <lmp/nn/initialise.hpp>
@@ -17,6 +18,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 
 namespace {
@@ -26,6 +28,7 @@ using Planner = lmp::RrtStar<Setup::Space, Setup::Model, lmp::SurvivalRisk>;
 
 int main(int argc, char** argv) try {
   const double seconds = argc > 1 ? std::atof(argv[1]) : 5.0;
+  const std::size_t iterations = argc > 3 ? std::size_t(std::atoll(argv[3])) : std::numeric_limits<std::size_t>::max();
   auto net = std::make_shared<Setup::Net>();
   if (argc > 2) {
     lmp::nn::load_weights(*net, argv[2]);
@@ -39,7 +42,7 @@ int main(int argc, char** argv) try {
       lmp::generate_terrain({.family = lmp::TerrainFamily::bumps, .size = 10, .cells = 500, .max_height = 0.1, .seed = 3}));
   const Setup::Model model(net, map, Setup::geometry, {.heading = 0.0});
   Planner planner(Setup::Space(lmp::Box<double, 2>({0.5, 0.5}, {9.5, 9.5})), model, {},
-                  {.range = Setup::range, .tau = Setup::tau, .seed = 1, .budget = {.max_wall_seconds = seconds}});
+                  {.range = Setup::range, .tau = Setup::tau, .seed = 1, .budget = {.max_iterations = iterations, .max_wall_seconds = seconds}});
   const auto plan = planner.solve({1, 1}, {{8, 8}, Setup::goal_tolerance});
   const auto& s = plan.stats;
   std::printf("%zu iterations, %zu nodes, %zu features and %zu head calls, %zu edges out of range\n", s.iterations,
@@ -49,6 +52,7 @@ int main(int argc, char** argv) try {
                 plan.success_probability(), plan.expected_duration());
   } else {
     std::printf("no path found within the budget\n");
+    return 3;
   }
 } catch (const std::exception& e) {
   std::fprintf(stderr, "error: %s\n", e.what());

@@ -7,6 +7,8 @@
 
 #include <lmp/data/training_set.hpp>
 
+#include "fixtures/patch_oracle.hpp"
+
 TEST_CASE("training set: patches cut at the records' poses; a mirrored copy flips the patch and the target") {
   lmp::data::Dataset d;
   d.manifest = {.setup = "rover", .seed = 1, .motions = 2, .motions_per_chunk = 2};
@@ -25,18 +27,20 @@ TEST_CASE("training set: patches cut at the records' poses; a mirrored copy flip
   std::vector<lmp::nn::TrainingSample<lmp::RoverSetup::Net>> samples;
   set.samples(all, patches, samples);
   REQUIRE(samples.size() == 4);
-  constexpr int s = lmp::RoverSetup::Net::patch_size;
+  // The rover's patches (FACTS: 100 x 100 at 2 cm, relative to the height under the robot),
+  // from the README's formula, not from lmp's extraction or the setup's constants.
+  constexpr int s = 100;
+  static_assert(lmp::RoverSetup::Net::patch_size == s);
   const auto terrain = ref.make();
   for (std::size_t k = 0; k < 2; ++k) {
     const auto& r = d.motions[k];
-    lmp::Patch<s> expected;  // an independent cut at the record's pose
-    lmp::extract_patch<s>(terrain, {r.x, r.y}, r.theta, lmp::RoverSetup::geometry, expected);
+    const auto expected = lmp::test::oracle_patch(terrain, {r.x, r.y}, r.theta, s, 0.02, true);
     const auto& plain = samples[k];
     const auto& flipped = samples[k + 2];
     for (int i = 0; i < s; ++i) {
       for (int j = 0; j < s; ++j) {
-        REQUIRE(plain.patch[i * s + j] == expected(i, j));
-        REQUIRE(flipped.patch[i * s + j] == expected(i, s - 1 - j));
+        REQUIRE(plain.patch[i * s + j] == doctest::Approx(expected[std::size_t(i * s + j)]).epsilon(1e-5).scale(1.0));
+        REQUIRE(flipped.patch[i * s + j] == plain.patch[i * s + s - 1 - j]);
       }
     }
     CHECK(plain.motion[0] == float(r.motion[0]));
@@ -49,34 +53,80 @@ TEST_CASE("training set: patches cut at the records' poses; a mirrored copy flip
   }
 }
 
-TEST_CASE("training set: fit() trains a rover network on original and mirrored motions, deterministically") {
+TEST_CASE("training set: diffdrive patches are raw heights at 0.625 cm around the record's pose") {
   lmp::data::Dataset d;
-  d.manifest = {.setup = "rover", .seed = 1, .motions = 40, .motions_per_chunk = 40};
+  d.manifest = {.setup = "diffdrive", .seed = 1, .motions = 2, .motions_per_chunk = 2};
+  lmp::data::TerrainRef ref{.generator = "family", .split = lmp::data::Split::train};
+  ref.family = {.family = lmp::TerrainFamily::bumps, .size = 2, .cells = 200, .max_height = 0.1, .seed = 4};
+  d.manifest.terrains = {ref};
+  d.motions = {{0, 0.7, 1.1, 2.5, {0.08, 0.3}, true, 0.08, lmp::data::Failure::none},
+               {0, 1.4, 0.6, -0.4, {-0.08, -0.9}, false, 0.02, lmp::data::Failure::contact}};
+  const lmp::data::TrainingSet<lmp::DiffDriveSetup> set(d);
+  std::vector<float> patches;
+  std::vector<lmp::nn::TrainingSample<lmp::DiffDriveSetup::Net>> samples;
+  const std::vector<std::size_t> ids{0, 1};
+  set.samples(ids, patches, samples);
+  constexpr int s = 80;  // FACTS: 80 x 80 at 0.625 cm, heights as they are
+  static_assert(lmp::DiffDriveSetup::Net::patch_size == s);
+  const auto terrain = ref.make();
+  for (std::size_t k = 0; k < 2; ++k) {
+    const auto& r = d.motions[k];
+    const auto expected = lmp::test::oracle_patch(terrain, {r.x, r.y}, r.theta, s, 0.00625, false);
+    for (int i = 0; i < s * s; ++i) {
+      REQUIRE(samples[k].patch[i] == doctest::Approx(expected[std::size_t(i)]).epsilon(1e-5).scale(1.0));
+    }
+    CHECK(samples[k].has_regression);  // distances, also up to a contact
+    CHECK(samples[k].regression == float(r.regression));
+  }
+}
+
+TEST_CASE("training set: fit() learns a rule from original and mirrored motions, deterministically") {
+  // A rule the rover's network can only learn through its motion input and which mirroring
+  // keeps: a motion succeeds when its target lies less than 0.3 m ahead.
+  lmp::data::Dataset d;
+  constexpr int motions = 240;
+  d.manifest = {.setup = "rover", .seed = 1, .motions = motions, .motions_per_chunk = motions};
   for (const auto split : {lmp::data::Split::train, lmp::data::Split::validation}) {
     lmp::data::TerrainRef ref{.generator = "family", .split = split};
     ref.family = {.family = lmp::TerrainFamily::steps, .size = 4, .cells = 200, .max_height = 0.2, .seed = 3 + std::uint64_t(split)};
     d.manifest.terrains.push_back(ref);
   }
   lmp::Rng rng(2);
-  for (int i = 0; i < 40; ++i) {
-    const bool success = i % 3 != 0;
-    d.motions.push_back({std::uint32_t(i % 2), lmp::uniform(rng, 1, 3), lmp::uniform(rng, 1, 3), lmp::uniform(rng, -3, 3),
-                         {0.3, 0.1}, success, success ? lmp::uniform(rng, 2, 6) : 0.0,
+  for (int i = 0; i < motions; ++i) {
+    const double forward = lmp::uniform(rng, 0.15, 0.45), left = lmp::uniform(rng, -0.2, 0.2);
+    const bool success = forward < 0.3;
+    d.motions.push_back({std::uint32_t(i % 3 == 0), lmp::uniform(rng, 1, 3), lmp::uniform(rng, 1, 3), lmp::uniform(rng, -3, 3),
+                         {forward, left}, success, success ? 10 * forward : 0.0,
                          success ? lmp::data::Failure::none : lmp::data::Failure::stuck});
   }
   const lmp::data::TrainingSet<lmp::RoverSetup> set(d);
+  const auto validation = set.split(lmp::data::Split::validation);
+  std::vector<bool> labels;
+  for (const std::size_t i : validation) labels.push_back(d.motions[i].success);
+  const auto auc_and_loss = [&](lmp::RoverSetup::Net& net) {
+    const auto [loss, scores] = lmp::data::score<lmp::RoverSetup>(net, set, validation, 2);
+    return std::pair{lmp::roc_auc(scores, labels), loss};
+  };
+  lmp::data::FitOptions options;
+  options.epochs = 4, options.batch = 16, options.threads = 2, options.learning_rate = 3e-3;
+  // The untrained network: what fit() starts from (He initialisation with the same seed).
+  auto untrained = std::make_unique<lmp::RoverSetup::Net>();
+  lmp::nn::initialise(*untrained, options.seed);
+  const auto [auc0, loss0] = auc_and_loss(*untrained);
   const auto train = [&] {
     auto net = std::make_unique<lmp::RoverSetup::Net>();
     std::size_t batches = 0, total = 0;
-    lmp::data::FitOptions options;
-    options.epochs = 1, options.batch = 8, options.threads = 2;
     const auto reports = lmp::data::fit<lmp::RoverSetup>(
         *net, set, options, [&](std::size_t, std::size_t n) { ++batches, total = n; }, {});
-    CHECK(reports.size() == 1);
-    CHECK(total == 40);  // 20 training motions and their mirror images
-    CHECK(batches == 5);
+    CHECK(reports.size() == 4);
+    CHECK(total == 2 * set.split(lmp::data::Split::train).size());  // and their mirror images
     return net;
   };
   const auto a = train(), b = train();
   CHECK(std::equal(a->parameters().begin(), a->parameters().end(), b->parameters().begin()));
+  const auto [auc, loss] = auc_and_loss(*a);
+  MESSAGE("validation AUC " << auc0 << " untrained, " << auc << " trained; loss " << loss0 << " -> " << loss);
+  CHECK(auc > 0.9);
+  CHECK(auc0 < 0.75);
+  CHECK(loss < loss0);
 }

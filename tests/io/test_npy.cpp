@@ -11,6 +11,7 @@
 
 #include <lmp/io/npy.hpp>
 
+#include "fixtures/skip.hpp"
 #include "fixtures/temp_dir.hpp"
 
 namespace {
@@ -144,7 +145,7 @@ TEST_CASE("npy: files are read and written atomically") {
 TEST_CASE("npy: round trip through Debian's numpy") {
   const char* python = std::getenv("LMP_PYTHON");
   if (!python || !*python || std::system((std::string(python) + " -c 'import numpy' 2>/dev/null").c_str()) != 0) {
-    MESSAGE("numpy not available (LMP_PYTHON unset or without numpy): skipped");
+    lmp::test::skip("npy: numpy not available (LMP_PYTHON unset or without numpy): no round trip through numpy");
     return;
   }
   lmp::test::TempDir dir;

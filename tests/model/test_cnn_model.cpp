@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the lmp authors
 
-// CnnModel against the network called by hand on a patch cut by hand, with the motion encoded
-// by hand from the geometry of the setup.
+// CnnModel against the network called by hand on a patch cut by an independent oracle (the
+// README's formula, the paper's sizes and resolutions), with the motion encoded by hand.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -14,10 +14,23 @@
 #include <lmp/nn/initialise.hpp>
 #include <lmp/terrain/terrain_families.hpp>
 
+#include "fixtures/patch_oracle.hpp"
+
 namespace {
 std::shared_ptr<const lmp::Heightmap> terrain() {
   return std::make_shared<const lmp::Heightmap>(
       lmp::generate_terrain({.family = lmp::TerrainFamily::bumps, .size = 6.0, .cells = 300, .max_height = 0.4, .seed = 2}));
+}
+/// The oracle's patch as the network's float input.
+std::vector<float> oracle_input(const lmp::Heightmap& map, Eigen::Vector2d q, double heading, int size, double res,
+                                bool subtract_centre) {
+  const auto p = lmp::test::oracle_patch(map, q, heading, size, res, subtract_centre);
+  return {p.begin(), p.end()};
+}
+/// Features computed from the oracle's patch differ from the model's by float rounding only.
+template <class A, class B>
+void check_same_features(const A& model_features, const B& oracle_features) {
+  CHECK((model_features - oracle_features).norm() <= 1e-4 * (1 + oracle_features.norm()));
 }
 template <class Net>
 std::shared_ptr<const Net> network(std::uint64_t seed) {
@@ -39,11 +52,10 @@ TEST_CASE("rover model: features and heads equal the network on the patch, targe
   const double heading = 0.7;
   const lmp::RoverSetup::Model model(net, map, lmp::RoverSetup::geometry, {.heading = heading});
   const Eigen::Vector2d q(2.5, 3.1);
-  lmp::Patch<100> patch;
-  lmp::extract_patch<100>(*map, q, heading, {.resolution = 0.02, .subtract_centre_height = true}, patch);
+  const auto patch = oracle_input(*map, q, heading, 100, 0.02, true);  // 100 x 100 at 2 cm, centre subtracted
   typename Net::Workspace ws;
   const auto features = model.features(q);
-  CHECK((features - net->features(patch.data(), ws)).norm() == 0.0);
+  check_same_features(features, net->features(patch.data(), ws));
   // 0.3 m straight ahead is (0.3, 0); 0.2 m to the left is (0, 0.2); behind-right (-0.1, -0.25).
   const Eigen::Vector2d ahead(std::cos(heading), std::sin(heading)), left(-std::sin(heading), std::cos(heading));
   for (const auto& offset : std::vector<std::pair<double, double>>{{0.3, 0}, {0, 0.2}, {-0.1, -0.25}}) {
@@ -85,14 +97,13 @@ TEST_CASE("diffdrive model: raw-height patch at the pose, controls encoded as (v
   const auto net = network<Net>(3);
   const lmp::DiffDriveSetup::Model model(net, map, lmp::DiffDriveSetup::geometry);
   const lmp::Pose2<double> q{1.2, 4.0, -2.0};
-  lmp::Patch<80> patch;
-  lmp::extract_patch<80>(*map, q.position(), q.theta, {.resolution = 0.00625}, patch);
+  const auto patch = oracle_input(*map, q.position(), q.theta, 80, 0.00625, false);  // 80 x 80 at 0.625 cm, raw
   typename Net::Workspace ws;
   const auto f = model.features(q);
-  CHECK((f - net->features(patch.data(), ws)).norm() == 0.0);
+  check_same_features(f, net->features(patch.data(), ws));
   for (const lmp::Twist u : {lmp::Twist{0.08, 0.3}, lmp::Twist{-0.08, -0.5}}) {
     const auto expected = net->evaluate(patch.data(), typename Net::Motion(float(u.v / 0.08), float(u.omega)), ws);
-    CHECK(model.estimate(f, q, u).success == doctest::Approx(expected.success).epsilon(1e-6));
+    CHECK(model.estimate(f, q, u).success == doctest::Approx(expected.success).epsilon(1e-4));
   }
   CHECK_FALSE(model.in_range(q, {0.08, 0.6}));
   CHECK(model.estimate(f, q, {0.2, 0}).success == 0.0);

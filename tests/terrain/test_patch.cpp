@@ -12,32 +12,15 @@
 #include <lmp/random.hpp>
 #include <lmp/terrain/patch.hpp>
 
+#include "fixtures/patch_oracle.hpp"
+
 namespace {
 
 constexpr double pi = std::numbers::pi;
 const double headings[] = {0, pi / 2, pi, 3 * pi / 2, 0.3, -2.2, 4.0};
 
-// Independent bilinear lookup: explicit corner weights, clamped to the cell-centre hull.
-double brute_height(const lmp::HeightArray& h, double res, Eigen::Vector2d origin, Eigen::Vector2d p) {
-  double u = (p.x() - origin.x()) / res - 0.5, v = (p.y() - origin.y()) / res - 0.5;
-  u = std::min(std::max(u, 0.0), double(h.cols() - 1));
-  v = std::min(std::max(v, 0.0), double(h.rows() - 1));
-  const int c = std::min(int(std::floor(u)), int(h.cols()) - 2 < 0 ? 0 : int(h.cols()) - 2);
-  const int r = std::min(int(std::floor(v)), int(h.rows()) - 2 < 0 ? 0 : int(h.rows()) - 2);
-  const double a = u - c, b = v - r;
-  auto at = [&](int rr, int cc) {
-    return double(h(std::min<Eigen::Index>(rr, h.rows() - 1), std::min<Eigen::Index>(cc, h.cols() - 1)));
-  };
-  return (1 - a) * (1 - b) * at(r, c) + a * (1 - b) * at(r, c + 1) + (1 - a) * b * at(r + 1, c) +
-         a * b * at(r + 1, c + 1);
-}
-
-// The world point of pixel (i, j): forward distance and leftward distance, rotated.
-Eigen::Vector2d pixel_world(Eigen::Vector2d centre, double heading, int size, double res, int i, int j) {
-  const double forward = res * (size / 2 - 1 - i);
-  const double left = -res * (j - size / 2);
-  return centre + Eigen::Rotation2Dd(heading) * Eigen::Vector2d(forward, left);
-}
+using lmp::test::brute_height;
+using lmp::test::pixel_world;
 
 lmp::HeightArray random_array(int rows, int cols, std::uint64_t seed) {
   lmp::Rng rng(seed);

@@ -9,9 +9,11 @@ dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 passed=0
 failed=0
+skipped=0
 
 ok() { passed=$((passed + 1)); }
 bad() { failed=$((failed + 1)); echo "FAILED: $*"; }
+skip() { skipped=$((skipped + 1)); echo "SKIPPED: $*"; }
 
 # expect_success DESCRIPTION COMMAND...
 expect_success() {
@@ -48,11 +50,11 @@ done
 expect_success "terrain png" "$lmp" terrain --family steps --size 4 --cells 100 --max-height 0.3 --out "$dir/steps.png"
 expect_success "picture of a png" "$lmp" picture --map "$dir/steps.png" --resolution 0.04 --height-scale 0.3 --out "$dir/p1.png"
 expect_success "picture of an npy" "$lmp" picture --map "$dir/bumps.npy" --resolution=0.04 --out "$dir/p2.png"
-# Same seed, same terrain; another seed, another terrain.
-"$lmp" terrain --family bars --seed 3 --size 4 --cells 100 --out "$dir/again.npy" >/dev/null
+# Same seed, same terrain; another seed, another terrain (fresh files of commands that succeeded).
+expect_success "terrain again" "$lmp" terrain --family bars --seed 3 --size 4 --cells 100 --out "$dir/again.npy"
 cmp -s "$dir/bars.npy" "$dir/again.npy" && ok || bad "the same seed gives the same file"
-"$lmp" terrain --family bars --seed 4 --size 4 --cells 100 --out "$dir/other.npy" >/dev/null
-cmp -s "$dir/bars.npy" "$dir/other.npy" && bad "another seed gives another file" || ok
+expect_success "terrain, another seed" "$lmp" terrain --family bars --seed 4 --size 4 --cells 100 --out "$dir/other.npy"
+[[ -s "$dir/other.npy" ]] && ! cmp -s "$dir/bars.npy" "$dir/other.npy" && ok || bad "another seed gives another file"
 
 # --- bad arguments ---------------------------------------------------------------------------
 "$lmp" >"$dir/out" 2>"$dir/err"
@@ -104,36 +106,38 @@ expect_error "zero-sized map" "zero-sized" picture_of "$dir/zero.npy"
 expect_success "weights rover" "$lmp" weights --setup rover --seed 1 --out "$dir/rover.safetensors"
 expect_success "weights diffdrive" "$lmp" weights --setup diffdrive --seed 1 --out "$dir/dd.safetensors"
 "$lmp" terrain --family steps --seed 2 --size 4 --cells 200 --max-height 0.3 --out "$dir/map.png" >/dev/null
+# Plans the tests rely on are budgeted by iterations (600 solve this problem for seeds 0 and 5)
+# and must be solved: exit 3 (no path) fails.
 plan_rover() {  # extra options override nothing: bad ones come last and win
   "$lmp" plan --setup rover --map "$dir/map.png" --resolution 0.02 --height-scale 0.3 --weights "$dir/rover.safetensors" \
-    --start 0.8,0.8,0 --goal 3,3 --time 0.3 --out "$dir/plan.json" "$@"
+    --start 0.8,0.8,0 --goal 2,2 --time 1000 --iterations 600 --out "$dir/plan.json" "$@"
 }
-plan_rover --picture "$dir/plan.png" >"$dir/out" 2>"$dir/err"
-code=$?
-[[ $code -eq 0 || $code -eq 3 ]] && ok || bad "plan rover: exit $code ($(cat "$dir/err"))"
+expect_success "plan rover" plan_rover --picture "$dir/plan.png"
 [[ -s "$dir/plan.png" ]] && ok || bad "plan rover wrote its picture"
-"$lmp_python" - "$dir/plan.json" <<'PY' && ok || bad "plan.json holds the documented fields"
+"$lmp_python" - "$dir/plan.json" <<'PY' && ok || bad "plan.json holds the documented fields and a solved path"
 import json, math, sys
 plan = json.load(open(sys.argv[1]))
 for key in ("solved", "states", "edges", "success_probability", "cost", "stats", "start", "goal", "tau"):
     assert key in plan, key
 assert plan["setup"] == "rover" and plan["planner"] == "rrtstar"
-assert plan["stats"]["iterations"] > 0
-if plan["solved"]:
-    p = math.prod(e["p_success"] for e in plan["edges"])
-    assert abs(p - plan["success_probability"]) < 1e-9 * max(p, 1e-300)
-    assert len(plan["states"]) == len(plan["edges"]) + 1 and all(len(s) == 3 for s in plan["states"])
+assert plan["stats"]["iterations"] == 600
+assert plan["solved"]
+p = math.prod(e["p_success"] for e in plan["edges"])
+assert abs(p - plan["success_probability"]) < 1e-9 * max(p, 1e-300)
+assert abs(plan["cost"] + math.log(p)) < 1e-9 * plan["cost"]  # the survival risk
+assert len(plan["states"]) == len(plan["edges"]) + 1 and all(len(s) == 3 for s in plan["states"])
+assert math.dist(plan["states"][-1][:2], plan["goal"]["position"]) <= plan["goal"]["tolerance"] == 0.3
 PY
-plan_rover --seed 5 --iterations 300 --time 1000 >/dev/null 2>&1; cp "$dir/plan.json" "$dir/first.json"
-plan_rover --seed 5 --iterations 300 --time 1000 >/dev/null 2>&1
-"$lmp_python" -c 'import json,sys; a,b=(json.load(open(f)) for f in sys.argv[1:]); [d["stats"].pop(k) for d in (a,b) for k in ("seconds","first_solution_seconds","cost_trace")]; sys.exit(a!=b)' \
-  "$dir/first.json" "$dir/plan.json" && ok || bad "the same seed and iteration budget give the same plan"
+rm -f "$dir/first.json" "$dir/second.json"
+expect_success "plan rover, seed 5" plan_rover --seed 5 --out "$dir/first.json"
+expect_success "plan rover, seed 5 again" plan_rover --seed 5 --out "$dir/second.json"
+"$lmp_python" -c 'import json,sys; a,b=(json.load(open(f)) for f in sys.argv[1:]); assert a["solved"]; [d["stats"].pop(k) for d in (a,b) for k in ("seconds","first_solution_seconds","cost_trace")]; sys.exit(a!=b)' \
+  "$dir/first.json" "$dir/second.json" && ok || bad "the same seed and iteration budget give the same plan"
 "$lmp" terrain --family bumps --size 1 --cells 160 --max-height 0.02 --out "$dir/flat.npy" >/dev/null
-"$lmp" plan --setup diffdrive --map "$dir/flat.npy" --resolution 0.00625 --weights "$dir/dd.safetensors" \
-  --start 0.3,0.3,0 --goal 0.6,0.4 --tau 0.01 --iterations 3000 --out "$dir/dd.json" >"$dir/out" 2>"$dir/err"
-code=$?
-[[ $code -eq 0 || $code -eq 3 ]] && ok || bad "plan diffdrive: exit $code ($(cat "$dir/err"))"
-grep -q '"omega"' "$dir/dd.json" && ok || bad "a diffdrive plan records its controls"
+expect_success "plan diffdrive" "$lmp" plan --setup diffdrive --map "$dir/flat.npy" --resolution 0.00625 --weights "$dir/dd.safetensors" \
+  --start 0.3,0.3,0 --goal 0.6,0.4 --tau 0.01 --iterations 3000 --out "$dir/dd.json"
+"$lmp_python" -c 'import json,sys; p=json.load(open(sys.argv[1])); assert p["solved"] and len(p["edges"]) > 0 and all("v" in e and "omega" in e for e in p["edges"])' \
+  "$dir/dd.json" && ok || bad "a diffdrive plan is solved and records its controls"
 cp "$dir/plan.json" "$dir/keep.json"
 expect_error "plan: unknown setup" "--setup must be rover or diffdrive" plan_rover --setup tank
 expect_error "plan: tau 0" "--tau must lie in (0, 1)" plan_rover --tau 0
@@ -185,15 +189,17 @@ expect_error "execute: missing plan" "nowhere.json: cannot open" execute_dd --pl
 cmp -s "$dir/run.json" "$dir/keep-run.json" && ok || bad "a failed execute left the existing runs untouched"
 experiment() {
   "$lmp" experiment paths --setup rover --map "$dir/map.png" --resolution 0.02 --height-scale 0.3 \
-    --weights "$models/rover.safetensors" --pairs 2 --min-distance 1 --time 0.3 --threads 2 --out "$dir/exp" "$@"
+    --weights "$models/rover.safetensors" --pairs 2 --min-distance 1 --time 1000 --iterations 1000 --threads 2 --out "$dir/exp" "$@"
 }
+rm -rf "$dir/exp"
 expect_success "experiment paths, 2 pairs" experiment
 "$lmp_python" - "$dir/exp/experiment.json" <<'PY' && ok || bad "experiment.json holds Table I and the sub-path analysis"
 import json, sys
 r = json.load(open(sys.argv[1]))
 assert r["pairs"] == 2 and len(r["start_goal_pairs"]) == 2 and "geometric" not in r
 cnn = r["cnn"]
-assert len(cnn["paths"]) == 2
+assert len(cnn["paths"]) == 2 and r["planning_iterations"] == 1000
+assert cnn["solved"] == 2  # 1000 iterations solve both pairs
 table = cnn["table_1"]
 assert table["paths"]["count"] == cnn["solved"]
 assert table["sub_paths"]["count"] >= table["paths"]["count"]
@@ -209,18 +215,22 @@ expect_error "experiment: mask of another size" "they must match" experiment --m
 expect_error "experiment: no kind" "needs what to run after it" "$lmp" experiment
 door() {
   "$lmp" experiment door --map "$models/../maps/door.png" --weights "$models/diffdrive.safetensors" --plans 2 --runs 3 \
-    --time 1 --threads 2 --out "$dir/door" "$@"
+    --time 1000 --iterations 10000 --threads 2 --out "$dir/door" "$@"
 }
+rm -rf "$dir/door"
 expect_success "experiment door, 2 plans" door
-"$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert len(r["trials"]) == 2 and r["plans_left_of_centre"] <= r["plans_through_the_door"] <= r["solved"]' \
-  "$dir/door/door.json" && ok || bad "door.json holds the trials and the sides"
+"$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert len(r["trials"]) == 2 and r["plans_left_of_centre"] <= r["plans_through_the_door"] == r["solved"] == 2' \
+  "$dir/door/door.json" && ok || bad "door.json holds the trials and the sides; 10,000 iterations solve both plans through the door"
 expect_error "experiment door: start off the map" "must lie on the map" door --start 9,1,0
 expect_error "experiment door: malformed door" "--door needs 2 comma-separated numbers" door --door 1
 expect_success "baseline fits on the rover data" "$lmp" baseline --data "$models/../data/rover" --out "$dir/geo.json"
-grep -q "evaluation: 7500 motions: AUC 0\.[89]" "$dir/out" && ok || bad "baseline reports its evaluation AUC ($(cat "$dir/out"))"
+# The README's baseline figures: evaluation AUC 0.907, ECE 0.056, duration MAE 0.93 s.
+"$lmp_python" -c 'import re,sys; m=re.search(r"evaluation: 7500 motions: AUC ([0-9.]+), ECE ([0-9.]+), duration MAE ([0-9.]+) s", open(sys.argv[1]).read()); auc,ece,mae=map(float,m.groups()); sys.exit(not (round(auc,3)==0.907 and round(ece,3)==0.056 and round(mae,2)==0.93))' \
+  "$dir/out" && ok || bad "baseline reports the README's evaluation figures ($(cat "$dir/out"))"
+rm -rf "$dir/exp"
 expect_success "experiment with the baseline" experiment --baseline "$dir/geo.json"
-"$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert len(r["geometric"]["paths"]) == len(r["cnn"]["paths"]) == 2' \
-  "$dir/exp/experiment.json" && ok || bad "the experiment reports both models on the same pairs"
+"$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert len(r["geometric"]["paths"]) == len(r["cnn"]["paths"]) == 2 and r["cnn"]["solved"] == r["geometric"]["solved"] == 2' \
+  "$dir/exp/experiment.json" && ok || bad "the experiment reports both models on the same pairs, all solved"
 echo '{"footprint_radius": 0.3, "success": [1, 2], "duration": [0, 0, 0]}' >"$dir/bad-geo.json"
 expect_error "experiment: malformed baseline" "\"success\" must be an array of 6 numbers" experiment --baseline "$dir/bad-geo.json"
 echo '{"footprint_radius": -1, "success": [1, 2, 3, 4, 5, 6], "duration": [0, 0, 0]}' >"$dir/bad-geo.json"
@@ -249,17 +259,24 @@ expect_error "collect: malformed shard" "--shard needs i/n" collect --shard x --
 rover() { "$lmp" collect --setup rover --terrains 3 --motions 8 --chunk 4 --seed 2 "$@"; }
 if rover --out "$dir/rv1" >"$dir/out" 2>"$dir/err"; then
   ok
-  rover --threads 2 --out "$dir/rv2" >/dev/null 2>&1
+  expect_success "collect rover, 2 threads" rover --threads 2 --out "$dir/rv2"
   same_dataset "$dir/rv1" "$dir/rv2" && ok || bad "collect rover: the same seed gives the same dataset"
 elif grep -q "built without MuJoCo" "$dir/err"; then
-  ok  # a build without MuJoCo says so
+  skip "collect rover: lmp was built without MuJoCo"  # it says so; the run reports as skipped
 else
   bad "collect rover: $(cat "$dir/err")"
 fi
 # --- lmp train, lmp eval -------------------------------------------------------------------
 train() { "$lmp" train --data "$dir/ds1" --epochs 2 --batch 32 --seed 3 "$@"; }
+# The chain learns: 2 epochs on 1,000 real motions lower the validation loss, and the trained
+# network's AUC on the evaluation terrain (0.83 measured) clears a bound that the untrained one
+# (0.54) does not reach.
 expect_success "train" train --out "$dir/m1.safetensors"
-grep -q "epoch 2: train loss" "$dir/out" && ok || bad "train reports every epoch"
+"$lmp_python" - "$dir/out" <<'PY' && ok || bad "train reports every epoch, and the second lowers the validation loss ($(cat "$dir/out"))"
+import re, sys
+losses = [float(v) for v in re.findall(r"^epoch \d+: train loss [0-9.]+, validation loss ([0-9.]+)", open(sys.argv[1]).read(), re.M)]
+assert len(losses) == 2 and losses[1] < losses[0], losses
+PY
 expect_success "train again" train --out "$dir/m2.safetensors"
 cmp -s "$dir/m1.safetensors" "$dir/m2.safetensors" && ok || bad "train: the same seed gives the same weights"
 expect_success "eval" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --out "$dir/report.json" --pictures "$dir/pics"
@@ -271,6 +288,20 @@ assert 0 <= r["auc"] <= 1 and 0 <= r["ece"] <= 1 and len(r["calibration"]) == 20
 assert sum(b["count"] for b in r["calibration"]) == r["motions"] == 500
 assert r["split"] == "evaluation" and r["tau"] == 0.98
 PY
+expect_success "weights, untrained" "$lmp" weights --setup diffdrive --seed 3 --out "$dir/untrained.safetensors"
+for w in m1 untrained; do
+  for split in validation evaluation; do
+    rm -f "$dir/$w-$split.json"
+    expect_success "eval $w on $split" "$lmp" eval --weights "$dir/$w.safetensors" --data "$dir/ds1" --split $split --out "$dir/$w-$split.json"
+  done
+done
+"$lmp_python" - "$dir" <<'PY' && ok || bad "the trained network beats the untrained one: lower validation loss, evaluation AUC above 0.75"
+import json, sys
+r = {name: json.load(open(f"{sys.argv[1]}/{name}.json")) for name in
+     ("m1-validation", "m1-evaluation", "untrained-validation", "untrained-evaluation")}
+assert r["m1-validation"]["loss"] < r["untrained-validation"]["loss"], r
+assert r["m1-evaluation"]["auc"] > 0.75 > r["untrained-evaluation"]["auc"], (r["m1-evaluation"]["auc"], r["untrained-evaluation"]["auc"])
+PY
 expect_error "train: wrong setup" "does not match the dataset" train --setup rover --out "$dir/m3.safetensors"
 expect_error "train: zero epochs" "--epochs must be in" train --epochs 0 --out "$dir/m3.safetensors"
 expect_error "train: negative learning rate" "--lr' must be positive" train --lr -1 --out "$dir/m3.safetensors"
@@ -281,5 +312,6 @@ expect_error "eval: tau 1" "--tau must lie in (0, 1)" "$lmp" eval --weights "$di
 cmp -s "$dir/p2.png" "$dir/keep.png" && ok || bad "a failed command left the existing output untouched"
 ls "$dir" | grep -q '\.tmp-' && bad "a temporary file was left behind" || ok
 
-echo "$passed passed, $failed failed"
-[[ $failed -eq 0 ]]
+echo "$passed passed, $failed failed, $skipped skipped"
+[[ $failed -eq 0 ]] || exit 1
+[[ $skipped -eq 0 ]] || exit 77  # CTest's skip code: a run that skipped checks never counts as passed
