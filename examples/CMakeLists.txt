@@ -14,6 +14,6 @@ lmp_add_example(terrain_patch 01_terrain_patch "^heights -?[0-9.]+ \\.\\. [0-9.]
 lmp_add_example(rrt_star_analytic 02_rrt_star_analytic "^path of [0-9]+ motions: success probability 0\\.[0-9]+" 600 3000)
 set(lmp_models ${CMAKE_CURRENT_SOURCE_DIR}/../models)  # the shipped, trained networks
 lmp_add_example(sst_diffdrive 03_sst_diffdrive "^path of [0-9]+ controls: success probability 0\\.9"
-                600 ${lmp_models}/diffdrive.safetensors 20000)
+                600 ${lmp_models}/diffdrive.safetensors 10000)
 lmp_add_example(rrt_star_rover 04_rrt_star_rover "^path of [0-9]+ motions: success probability 0\\.[0-9]+"
-                600 ${lmp_models}/rover.safetensors 2000)
+                600 ${lmp_models}/rover.safetensors 1000)

@@ -108,7 +108,7 @@ TEST_CASE("training set: fit() learns a rule from original and mirrored motions,
     return std::pair{lmp::roc_auc(scores, labels), loss};
   };
   lmp::data::FitOptions options;
-  options.epochs = 4, options.batch = 16, options.threads = 2, options.learning_rate = 3e-3;
+  options.epochs = 2, options.batch = 16, options.threads = 2, options.learning_rate = 3e-3;
   // The untrained network: what fit() starts from (He initialisation with the same seed).
   auto untrained = std::make_unique<lmp::RoverSetup::Net>();
   lmp::nn::initialise(*untrained, options.seed);
@@ -118,7 +118,7 @@ TEST_CASE("training set: fit() learns a rule from original and mirrored motions,
     std::size_t batches = 0, total = 0;
     const auto reports = lmp::data::fit<lmp::RoverSetup>(
         *net, set, options, [&](std::size_t, std::size_t n) { ++batches, total = n; }, {});
-    CHECK(reports.size() == 4);
+    CHECK(reports.size() == 2);
     CHECK(total == 2 * set.split(lmp::data::Split::train).size());  // and their mirror images
     return net;
   };

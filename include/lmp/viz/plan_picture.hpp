@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include <lmp/io/png.hpp>
 #include <lmp/planner/plan.hpp>
@@ -38,6 +39,34 @@ class MapCanvas {
   }
   void dot(const Eigen::Vector2d& centre, double radius_pixels, const std::array<double, 3>& rgb) {
     disc(pixel(centre), radius_pixels, rgb, 1);
+  }
+  /// Many thin segments as a haze: each pixel takes the mean colour of the segments over it, at
+  /// an opacity that grows with their number but never passes `max_opacity`, so that a dense
+  /// tree tints the terrain instead of hiding it (and what is drawn over it).
+  void haze(std::span<const TreeEdge<Eigen::Vector2d>> segments, double max_opacity) {
+    const std::size_t pixels = std::size_t(image_.width) * std::size_t(image_.height);
+    std::vector<std::array<double, 4>> sum(pixels, {0, 0, 0, 0});  // rgb and count
+    for (const auto& [from, to, p] : segments) {
+      const auto rgb = probability_colour(p);
+      const Eigen::Vector2d a = pixel(from), b = pixel(to);
+      const int steps = std::max(1, int(std::ceil((b - a).lpNorm<Eigen::Infinity>())));
+      for (int k = 0; k <= steps; ++k) {  // one sample per pixel step along the longer axis
+        const Eigen::Vector2d q = a + (b - a) * (double(k) / steps);
+        const int x = int(std::floor(q.x())), y = int(std::floor(q.y()));
+        if (x < 0 || y < 0 || x >= image_.width || y >= image_.height) continue;
+        auto& cell = sum[std::size_t(y) * std::size_t(image_.width) + std::size_t(x)];
+        for (std::size_t c = 0; c < 3; ++c) cell[c] += rgb[c];
+        cell[3] += 1;
+      }
+    }
+    for (std::size_t i = 0; i < pixels; ++i) {
+      if (sum[i][3] == 0) continue;
+      const double opacity = max_opacity * (1 - std::exp(-sum[i][3] / 3));
+      for (std::size_t c = 0; c < 3; ++c) {
+        auto& v = image_.samples[3 * i + c];
+        v = std::uint16_t(std::clamp((1 - opacity) * v + opacity * 255 * sum[i][c] / sum[i][3], 0.0, 255.0));
+      }
+    }
   }
   void circle(const Eigen::Vector2d& centre, double radius_metres, const std::array<double, 3>& rgb, double width) {
     const int steps = std::max(16, int(radius_metres / map_.resolution() * 8));
@@ -73,21 +102,28 @@ class MapCanvas {
   Image image_;
 };
 
-/// The picture of a plan: the hill-shaded terrain, the planner's tree (thin, coloured by each
-/// edge's success probability), the path (thick, coloured likewise), the start (blue) and the
-/// goal region (magenta). Positions only, in world (x, y).
+/// The picture of a plan: the hill-shaded terrain, the planner's tree as a faint haze coloured by
+/// its edges' success probabilities, the path bold (outlined, coloured likewise), the start as
+/// a blue disc and the goal region as a magenta ring around a dot. Positions only, in world (x, y).
 inline Image plan_picture(const Heightmap& map, std::span<const TreeEdge<Eigen::Vector2d>> tree,
                           std::span<const Eigen::Vector2d> path,
                    std::span<const double> path_success, const Eigen::Vector2d& goal, double goal_tolerance) {
   MapCanvas canvas(map, hillshade(map));
   const double scale = std::max(1.0, double(std::max(map.rows(), map.cols())) / 500);  // line widths for big maps
-  for (const auto& [from, to, p] : tree) canvas.line(from, to, probability_colour(p), scale, 0.3);
+  canvas.haze(tree, 0.45);
+  constexpr std::array<double, 3> white{1, 1, 1}, black{0, 0, 0}, magenta{0.85, 0.1, 0.85};
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) canvas.line(path[i], path[i + 1], white, 7 * scale);
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) canvas.line(path[i], path[i + 1], black, 5 * scale);
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    canvas.line(path[i], path[i + 1], {0, 0, 0}, 4 * scale);
-    canvas.line(path[i], path[i + 1], probability_colour(path_success[i]), 2.5 * scale);
+    canvas.line(path[i], path[i + 1], probability_colour(path_success[i]), 3 * scale);
   }
-  canvas.circle(goal, goal_tolerance, {0.8, 0.1, 0.8}, 1.5 * scale);
-  if (!path.empty()) canvas.dot(path.front(), 4 * scale, {0.1, 0.3, 0.9});
+  canvas.circle(goal, goal_tolerance, white, 4 * scale);
+  canvas.circle(goal, goal_tolerance, magenta, 2.5 * scale);
+  canvas.dot(goal, 3 * scale, magenta);
+  if (!path.empty()) {
+    canvas.dot(path.front(), 7 * scale, white);
+    canvas.dot(path.front(), 5.5 * scale, {0.1, 0.3, 0.9});
+  }
   return canvas.image();
 }
 
