@@ -3,6 +3,7 @@ find_package(doctest 2.4 REQUIRED)   # Debian: doctest-dev
 add_library(lmp_test_main OBJECT main.cpp)
 target_link_libraries(lmp_test_main PUBLIC doctest::doctest)
 target_include_directories(lmp_test_main PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(lmp_test_main PRIVATE cxx_std_20)
 # Tests that skip part of themselves for a missing optional dependency exit with 77
 # (fixtures/skip.hpp): CTest reports them as skipped, and scripts/test fails on any skip.
 set(LMP_SKIP_RETURN_CODE 77)
