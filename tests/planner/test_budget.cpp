@@ -78,7 +78,6 @@ struct SstCase {
     return p.solve({1.0, 0.4, 1.5707963}, {{1.0, 1.6, 0}, 0.1});
   }
 };
-constexpr std::size_t many = std::numeric_limits<std::size_t>::max();
 
 /// The time of every check a run made, from a progress report before each iteration.
 struct Checks {
