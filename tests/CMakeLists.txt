@@ -56,6 +56,10 @@ target_link_libraries(lmp_tests_memory_per_node PRIVATE lmp::lmp lmp_warnings)
 target_include_directories(lmp_tests_memory_per_node PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME "planner: memory per tree node stays bounded" COMMAND lmp_tests_memory_per_node)
 
+# The library's layers only point down (the order is in check_layers.py and the README).
+add_test(NAME "layers: includes only point down"
+         COMMAND ${LMP_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py ${PROJECT_SOURCE_DIR}/include)
+
 # A stack of layers whose shapes do not chain must fail to compile, with a readable message.
 add_test(NAME "nn: mismatched layers do not compile"
          COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${PROJECT_SOURCE_DIR}/include

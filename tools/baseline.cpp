@@ -11,8 +11,8 @@
 
 #include <lmp/data/dataset.hpp>
 #include <lmp/eval/metrics.hpp>
-#include <lmp/io/geometric_json.hpp>
-#include <lmp/io/plan_json.hpp>
+#include <lmp/model/geometric_json.hpp>
+#include <lmp/planner/plan_json.hpp>
 #include <lmp/model/geometric_model.hpp>
 
 #include "commands.hpp"

@@ -9,10 +9,10 @@
 #include <map>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <lmp/data/dataset.hpp>
+#include <lmp/parallel.hpp>
 #include <lmp/sim/diffdrive.hpp>
 #ifdef LMP_HAVE_MUJOCO
 #include <lmp/sim/rover.hpp>
@@ -164,35 +164,21 @@ int run_collect(const Command& c) {
             << c.text("out") << ": " << m.chunks() << " chunks, shard " << shard << "/" << shards << " holds " << mine
             << " motions, " << done_motions << " already there\n";
   ProgressBar progress("motions", mine, done_motions);
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  std::vector<std::thread> workers;
-  for (std::size_t w = 0; w < std::min(threads, std::max<std::size_t>(todo.size(), 1)); ++w) {
-    workers.emplace_back([&, w] {
-      try {
-        std::map<std::size_t, std::unique_ptr<Heightmap>> maps;  // this worker's terrains
-        for (std::size_t i = w; i < todo.size(); i += threads) {  // static assignment
-          const std::size_t k = todo[i];
-          auto& map = maps[m.chunk_terrain(k)];
-          if (!map) map = std::make_unique<Heightmap>(m.terrains[m.chunk_terrain(k)].make());
+  // A chunk depends only on the seed and its number, so any thread may collect it.
+  using Terrains = std::map<std::size_t, std::unique_ptr<Heightmap>>;  // each thread's terrains
+  parallel_for(todo.size(), int(threads), [] { return Terrains{}; },
+               [&](std::size_t i, Terrains& maps) {
+                 const std::size_t k = todo[i];
+                 auto& map = maps[m.chunk_terrain(k)];
+                 if (!map) map = std::make_unique<Heightmap>(m.terrains[m.chunk_terrain(k)].make());
 #ifdef LMP_HAVE_MUJOCO
-          dir.write_chunk(k, setup == "rover" ? rover_chunk(*map, m, k) : diffdrive_chunk(*map, m, k));
+                 dir.write_chunk(k, setup == "rover" ? rover_chunk(*map, m, k) : diffdrive_chunk(*map, m, k));
 #else
-          dir.write_chunk(k, diffdrive_chunk(*map, m, k));
+                 dir.write_chunk(k, diffdrive_chunk(*map, m, k));
 #endif
-          progress.add(m.chunk_size(k));
-          const std::lock_guard lock(failure_mutex);
-          if (failure) return;
-        }
-      } catch (...) {
-        const std::lock_guard lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
-    });
-  }
-  for (auto& t : workers) t.join();
+               },
+               [&](std::size_t i) { progress.add(m.chunk_size(todo[i])); });
   progress.finish();
-  if (failure) std::rethrow_exception(failure);
   std::cout << "wrote " << todo.size() << " chunks to " << c.text("out") << "\n";
   bool complete = true;
   for (std::size_t k = 0; k < m.chunks(); ++k) complete = complete && dir.has_chunk(k);

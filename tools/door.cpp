@@ -11,7 +11,7 @@
 #include <vector>
 
 #include <lmp/cost/edge_costs.hpp>
-#include <lmp/io/plan_json.hpp>
+#include <lmp/planner/plan_json.hpp>
 #include <lmp/model/setups.hpp>
 #include <lmp/nn/weights.hpp>
 #include <lmp/planner/sst.hpp>
@@ -93,7 +93,7 @@ int run_door(const Command& c) {
   const Setup::System system(Setup::Space(Box<double, 2>(map->origin(), map->origin() + map->extent()), Setup::heading_weight));
   std::vector<DoorTrial> trials(n);
   ProgressBar bar("plans", n);
-  parallel_for(n, threads, bar, [] { return 0; }, [&](std::size_t i, int) {
+  parallel_for(n, threads, [] { return 0; }, [&](std::size_t i, int) {
     Sst<Setup::System, Setup::Model, EdgeCount> sst(system, model, {},
                                                     {.tau = Setup::tau, .seed = seed + i, .budget = budget});
     const auto plan = sst.solve({start[0], start[1], start[2]}, {{goal[0], goal[1], 0}, Setup::goal_tolerance});
@@ -104,12 +104,13 @@ int run_door(const Command& c) {
     t.states = plan.states;
     t.crosses = crossing(plan.states, door[0], door[1], t.left_offset);
     for (std::size_t r = 0; r < runs; ++r) {
-      Rng rng(seed ^ (0x9e3779b97f4a7c15ull * (i * runs + r + 1)));
+      Rng rng(derive_seed(seed, i * runs + r));
       t.successes += sim::execute_controls(simulator, jittered(plan.states.front(), noise, rng), plan.controls,
                                            UnicycleLimits{}.duration)
                          .success();
     }
-  });
+  }, [&](std::size_t) { bar.add(1); });
+  bar.finish();
 
   nlohmann::json plans = nlohmann::json::array();
   std::size_t solved = 0, crossing_left = 0, crossing = 0, successes = 0;

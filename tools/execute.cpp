@@ -13,8 +13,8 @@
 #include <lmp/cost/edge_costs.hpp>
 #include <lmp/eval/metrics.hpp>
 #include <lmp/eval/subpaths.hpp>
-#include <lmp/io/geometric_json.hpp>
-#include <lmp/io/plan_json.hpp>
+#include <lmp/model/geometric_json.hpp>
+#include <lmp/planner/plan_json.hpp>
 #include <lmp/model/geometric_model.hpp>
 #include <lmp/model/setups.hpp>
 #include <lmp/nn/weights.hpp>
@@ -105,7 +105,7 @@ int run_execute(const Command& c) {
   if (rover) no_mujoco(c);
 #endif
   for (std::size_t r = 0; r < runs; ++r) {
-    Rng rng(seed ^ (0x9e3779b97f4a7c15ull * (r + 1)));
+    Rng rng(derive_seed(seed, r));
     sim::PlanRun run;
 #ifdef LMP_HAVE_MUJOCO
     if (rover) run = run_rover(*mujoco, plan.states, noise, rng);
@@ -361,18 +361,20 @@ int run_experiment(const Command& c) {
   const auto pairs = random_pairs(*map, allowed, n, c.positive("min-distance"), rng);
   std::vector<PathTrial> cnn(n), geometric(n);
   ProgressBar bar("pairs", n);
-  parallel_for(n, threads, bar, [&] { return std::make_unique<sim::RoverSimulator>(*map); },
+  parallel_for(n, threads, [&] { return std::make_unique<sim::RoverSimulator>(*map); },
                [&](std::size_t i, std::unique_ptr<sim::RoverSimulator>& simulator) {
                  const auto& [start, goal] = pairs[i];
                  const double heading = std::atan2(goal.y() - start.y(), goal.x() - start.x());  // facing the goal
-                 const Rng noise(seed ^ (0x9e3779b97f4a7c15ull * (i + 1)));  // the same start for both models
+                 const Rng noise(derive_seed(seed, i));  // the same start for both models
                  cnn[i] = plan_and_run(Setup::Model(net, map, Setup::geometry, {.heading = heading}), *map, *simulator,
                                        start, goal, heading, budget, seed + i, noise);
                  if (baseline) {
                    geometric[i] = plan_and_run(GeometricModel(traversability, *baseline, heading), *map, *simulator,
                                                start, goal, heading, budget, seed + i, noise);
                  }
-               });
+               },
+               [&](std::size_t) { bar.add(1); });
+  bar.finish();
 
   const std::filesystem::path dir = c.text("out");
   std::filesystem::create_directories(dir);

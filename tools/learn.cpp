@@ -11,7 +11,7 @@
 
 #include <lmp/data/training_set.hpp>
 #include <lmp/eval/metrics.hpp>
-#include <lmp/io/plan_json.hpp>
+#include <lmp/planner/plan_json.hpp>
 #include <lmp/nn/weights.hpp>
 #include <lmp/version.hpp>
 #include <lmp/viz/eval_plots.hpp>

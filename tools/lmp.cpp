@@ -78,7 +78,7 @@ int run_terrain(const Command& c) {
   if (c.is_set("out")) {
     lmp::write_heightmap(c.text("out"), map, {.resolution = map.resolution(), .height_scale = p.max_height});
     std::cout << "wrote " << c.text("out") << " (read it with --resolution " << map.resolution()
-              << (lmp::detail::lower_extension(c.text("out")) == "png"
+              << (lmp::heightmap_format(c.text("out")) == lmp::HeightmapFormat::png
                       ? " --height-scale " + std::to_string(p.max_height)
                       : std::string())
               << ")\n";
@@ -129,12 +129,12 @@ int run_predict_with(const Command& c, const lmp::nn::Safetensors& weights) {
   const lmp::NpyArray inputs = lmp::read_npy(c.text("inputs"));
   constexpr auto size = std::size_t(Net::patch_size);
   if (patches.shape.size() != 3 || patches.shape[1] != size || patches.shape[2] != size) {
-    throw lmp::Error(c.text("patches") + ": shape " + lmp::nn::detail::shape_text(patches.shape) + ", expected [N, " +
+    throw lmp::Error(c.text("patches") + ": shape " + lmp::nn::shape_text(patches.shape) + ", expected [N, " +
                      std::to_string(size) + ", " + std::to_string(size) + "] for " + std::string(Net::Arch::name));
   }
   const std::size_t n = patches.shape[0];
   if (inputs.shape.size() != 2 || inputs.shape[0] != n || inputs.shape[1] != std::size_t(Net::motion_size)) {
-    throw lmp::Error(c.text("inputs") + ": shape " + lmp::nn::detail::shape_text(inputs.shape) + ", expected [" +
+    throw lmp::Error(c.text("inputs") + ": shape " + lmp::nn::shape_text(inputs.shape) + ", expected [" +
                      std::to_string(n) + ", " + std::to_string(Net::motion_size) + "] to match the patches");
   }
   for (const auto* array : {&patches, &inputs}) {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include <lmp/cost/edge_costs.hpp>
-#include <lmp/io/plan_json.hpp>
+#include <lmp/planner/plan_json.hpp>
 #include <lmp/model/setups.hpp>
 #include <lmp/nn/initialise.hpp>
 #include <lmp/nn/weights.hpp>

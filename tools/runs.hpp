@@ -7,17 +7,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include <atomic>
 #include <charconv>
-#include <exception>
 #include <limits>
-#include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <lmp/eval/metrics.hpp>
 #include <lmp/model/setups.hpp>
+#include <lmp/parallel.hpp>
 #include <lmp/planner/budget.hpp>
 #include <lmp/random.hpp>
 #include <lmp/space/bounds.hpp>
@@ -125,36 +122,6 @@ inline nlohmann::json regression_json(const std::vector<RegressionBin>& table) {
 inline Box<double, 2> rover_planning_box(const Heightmap& map) {
   const Eigen::Vector2d margin = Eigen::Vector2d::Constant(RoverSetup::map_margin);
   return {map.origin() + margin, map.origin() + map.extent() - margin};
-}
-
-/// Runs job(i, state) for every i in [0, n) on `threads` threads, each taking the next i and
-/// holding its own state from make_state() (a simulator, say), and advances the bar. The first
-/// exception stops the others and is rethrown here.
-template <class MakeState, class Job>
-void parallel_for(std::size_t n, int threads, ProgressBar& bar, MakeState make_state, Job job) {
-  std::atomic<std::size_t> next{0};
-  std::mutex progress;
-  std::exception_ptr failure;
-  const auto worker = [&] {
-    try {
-      auto state = make_state();
-      for (std::size_t i; (i = next++) < n;) {
-        job(i, state);
-        const std::lock_guard lock(progress);
-        bar.add(1);
-      }
-    } catch (...) {
-      const std::lock_guard lock(progress);
-      if (!failure) failure = std::current_exception();
-      next = n;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  bar.finish();
-  if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace lmp::cli

@@ -7,4 +7,6 @@
 #include <lmp/model/concepts.hpp>
 #include <lmp/nearest/concepts.hpp>
 #include <lmp/nn/concepts.hpp>
+#include <lmp/planner/plan.hpp>  // PoseState
 #include <lmp/space/concepts.hpp>
+#include <lmp/space/control.hpp>

@@ -8,7 +8,7 @@
 #include <cstdint>
 
 #include <lmp/error.hpp>
-#include <lmp/io/geometric_json.hpp>
+#include <lmp/model/geometric_json.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {

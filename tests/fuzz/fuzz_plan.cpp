@@ -7,7 +7,7 @@
 #include <string_view>
 
 #include <lmp/error.hpp>
-#include <lmp/io/plan_json.hpp>
+#include <lmp/planner/plan_json.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {

@@ -90,7 +90,7 @@ TEST_CASE_TEMPLATE("removed states leave every later query; the rest still agree
     }
     CAPTURE(n);
     if (nearest == states.size()) {  // every state so far removed
-      CHECK_THROWS_AS((void)tree.nearest(q), std::logic_error);
+      CHECK_THROWS_AS((void)tree.nearest(q), lmp::Error);
       continue;
     }
     CHECK(tree.nearest(q) == nearest);
@@ -104,5 +104,5 @@ TEST_CASE_TEMPLATE("removed states leave every later query; the rest still agree
   // With every state removed, nearest() reports an empty index instead of a stale number.
   for (std::size_t i = 0; i < states.size(); ++i) tree.remove(i);
   CHECK(tree.live() == 0);
-  CHECK_THROWS_AS((void)tree.nearest(states.front()), std::logic_error);
+  CHECK_THROWS_AS((void)tree.nearest(states.front()), lmp::Error);
 }

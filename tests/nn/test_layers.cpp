@@ -10,7 +10,10 @@
 
 #include <lmp/nn/activation.hpp>
 #include <lmp/nn/conv2d.hpp>
+#include <lmp/nn/dropout.hpp>
+#include <lmp/nn/flatten.hpp>
 #include <lmp/nn/linear.hpp>
+#include <lmp/nn/max_pool2d.hpp>
 #include <lmp/nn/sequential.hpp>
 
 #include "fixtures/finite_difference.hpp"

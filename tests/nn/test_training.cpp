@@ -96,8 +96,8 @@ TEST_CASE("training loss: its gradient matches central finite differences (doubl
       CHECK(gradient[i] == doctest::Approx(numeric).epsilon(1e-5).scale(1e-3));
     }
   }
-  CHECK_THROWS_AS(nn::Trainer<Net>(net, {}, 1, 0, -1.0), std::invalid_argument);
-  CHECK_THROWS_AS(nn::Trainer<Net>(net, {}, 1, 0, std::nan("")), std::invalid_argument);
+  CHECK_THROWS_AS(nn::Trainer<Net>(net, {}, 1, 0, -1.0), lmp::Error);
+  CHECK_THROWS_AS(nn::Trainer<Net>(net, {}, 1, 0, std::nan("")), lmp::Error);
 }
 
 TEST_CASE("training: the Thymio network learns a synthetic task to AUC >= 0.95, deterministically") {

@@ -18,15 +18,16 @@
 #include <lmp/detail/json.hpp>
 #include <lmp/error.hpp>
 #include <lmp/io/npy.hpp>
+#include <lmp/sim/failure.hpp>
 #include <lmp/terrain/heightmap.hpp>
 #include <lmp/terrain/obstacle_maps.hpp>
 #include <lmp/terrain/terrain_families.hpp>
 
 namespace lmp::data {
 
-/// Why a motion failed. `contact` is the differential drive's collision; the rest the rover's.
-enum class Failure : int { none = 0, contact = 1, stuck = 2, flipped = 3, timeout = 4, off_map = 5 };
-inline constexpr std::array<const char*, 6> failure_names{"none", "contact", "stuck", "flipped", "timeout", "off_map"};
+/// Why a motion failed: the simulators' reasons, stored by number.
+using sim::Failure;
+using sim::failure_names;
 
 /// Which part of the data a terrain belongs to: datasets are split by terrain (Sec. V).
 enum class Split : int { train = 0, validation = 1, evaluation = 2 };

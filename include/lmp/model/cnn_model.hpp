@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <concepts>
 #include <memory>
 #include <span>
 #include <utility>
@@ -11,6 +12,7 @@
 
 #include <lmp/error.hpp>
 #include <lmp/model/concepts.hpp>
+#include <lmp/model/encodings.hpp>
 #include <lmp/nn/local_motion_net.hpp>
 #include <lmp/space/se2.hpp>
 #include <lmp/space/unicycle.hpp>
@@ -19,42 +21,28 @@
 
 namespace lmp {
 
-/// Motions as relative targets for planning over positions with the heading held fixed (the
-/// rover setup, Guzzi et al. 2020 Sec. V-A): the motion from q1 to q2 is encoded as the target
-/// (x forward, y left) in metres in the robot frame at `heading`. Targets nearer than
-/// min_range or farther than max_range are outside what the data holds: infeasible.
-struct FixedHeadingTargets {
-  using State = Eigen::Vector2d;
-  using Motion = Eigen::Vector2d;
-  double heading = 0;
-  double min_range = 0.15;
-  double max_range = 0.5;
-
-  [[nodiscard]] Pose2<double> pose(const State& q) const { return {q.x(), q.y(), heading}; }
-  [[nodiscard]] bool in_range(const State& q1, const Motion& q2) const {
-    const double d = (q2 - q1).norm();
-    return d >= min_range && d <= max_range;
-  }
-  [[nodiscard]] Eigen::Vector2d encode(const State& q1, const Motion& q2) const {
-    const Eigen::Vector2d d = q2 - q1;
-    const double c = std::cos(heading), s = std::sin(heading);
-    return {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
-  }
+/// What CnnModel asks of its network (LocalMotionNet has it): a trunk that turns a patch into
+/// features and a head that turns features and an encoded motion into an estimate, singly and
+/// in batches, with a workspace per thread.
+template <class N>
+concept PatchNetwork = requires(const N& net, const typename N::Scalar* patch, typename N::Workspace& ws,
+                                const typename N::Features& f, const typename N::Motion& m,
+                                const std::vector<typename N::Motion>& ms,
+                                std::vector<nn::Estimate<typename N::Scalar>>& out) {
+  requires std::floating_point<typename N::Scalar>;
+  { N::patch_size } -> std::convertible_to<int>;
+  { net.features(patch, ws) } -> std::convertible_to<typename N::Features>;
+  { net.head(f, m) } -> std::same_as<nn::Estimate<typename N::Scalar>>;
+  { net.head(f, ms, out) };
 };
 
-/// Motions as unicycle controls held for a fixed time (the differential-drive setup, Sec. V-B),
-/// encoded as (v / speed, omega) so that both inputs lie in [-1, 1]. Controls beyond the
-/// limits the data was collected with are infeasible.
-struct UnicycleControls {
-  using State = Pose2<double>;
-  using Motion = Twist;
-  UnicycleLimits limits{};
-
-  [[nodiscard]] Pose2<double> pose(const State& q) const { return q; }
-  [[nodiscard]] bool in_range(const State&, const Motion& u) const {
-    return std::abs(u.v) <= limits.speed * (1 + 1e-12) && std::abs(u.omega) <= limits.max_turn_rate * (1 + 1e-12);
-  }
-  [[nodiscard]] Eigen::Vector2d encode(const State&, const Motion& u) const { return {u.v / limits.speed, u.omega}; }
+/// How a CnnModel presents motions to its network: the pose whose patch the network sees, the
+/// motions the data covers, and a motion's encoding as the network's motion input.
+template <class E, class Net>
+concept MotionEncoding = requires(const E& e, const typename E::State& q, const typename E::Motion& m) {
+  { e.pose(q) } -> std::same_as<Pose2<double>>;
+  { e.in_range(q, m) } -> std::same_as<bool>;
+  { e.encode(q, m).template cast<typename Net::Scalar>() } -> std::convertible_to<typename Net::Motion>;
 };
 
 /// A local-motion model backed by a LocalMotionNet (Guzzi et al. 2020, Fig. 5): features(q)
@@ -64,7 +52,7 @@ struct UnicycleControls {
 ///
 /// Copies share the network and the map (read-only) and each own their scratch buffers:
 /// give every thread its own copy (planners copy the model they are given).
-template <class Net, class Encoding>
+template <PatchNetwork Net, MotionEncoding<Net> Encoding>
 class CnnModel {
  public:
   using State = typename Encoding::State;

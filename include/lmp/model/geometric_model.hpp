@@ -11,8 +11,8 @@
 #include <vector>
 
 #include <lmp/error.hpp>
-#include <lmp/model/cnn_model.hpp>
 #include <lmp/model/concepts.hpp>
+#include <lmp/model/encodings.hpp>
 #include <lmp/terrain/heightmap.hpp>
 
 namespace lmp {

@@ -11,7 +11,7 @@
 namespace lmp {
 
 /// An index of states, numbered in insertion order, answering exact nearest and radius queries
-/// under the space's own distance. Ties go to the smallest number, so every index agrees with
+/// under the space's own distance, and handing back the state of a number. Ties go to the smallest number, so every index agrees with
 /// the brute-force LinearIndex exactly.
 template <class N, class S>
 concept NearestIndex = ConfigurationSpace<S> &&
@@ -20,6 +20,7 @@ concept NearestIndex = ConfigurationSpace<S> &&
       { cn.size() } -> std::same_as<std::size_t>;
       { cn.nearest(q) } -> std::same_as<std::size_t>;
       { cn.within(q, r, out) };
+      { cn.state(std::size_t{}) } -> std::convertible_to<const typename S::State&>;
     };
 
 /// An index whose states can be taken out again (Sst's active set).

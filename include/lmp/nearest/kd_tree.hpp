@@ -19,10 +19,10 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <stdexcept>
 #include <utility>
 #include <vector>
 
+#include <lmp/error.hpp>
 #include <lmp/space/concepts.hpp>
 
 namespace lmp {
@@ -31,7 +31,7 @@ namespace lmp {
 /// embedding. Queries are exact under the space's own distance: since the embedding never
 /// overestimates it, a radius query on embeddings returns a superset that is then filtered, and
 /// the nearest state is found by a radius query around the embedding's nearest candidate.
-template <ConfigurationSpace S>
+template <EmbeddedSpace S>
 class KdTreeIndex {
  public:
   using State = typename S::State;
@@ -67,7 +67,7 @@ class KdTreeIndex {
   /// The nearest state's number (the smallest among equals, unless the embedding is isometric:
   /// then the kd-tree's pick among exact ties). \throws std::logic_error if empty.
   [[nodiscard]] std::size_t nearest(const State& q) const {
-    if (live() == 0) throw std::logic_error("KdTreeIndex::nearest: the index is empty");
+    if (live() == 0) throw Error("KdTreeIndex::nearest: the index is empty");
     const auto e = embed(q);
     std::uint32_t candidate = 0;
     Scalar squared = 0;

@@ -4,10 +4,10 @@
 
 #include <cstddef>
 #include <limits>
-#include <stdexcept>
 #include <utility>
 #include <vector>
 
+#include <lmp/error.hpp>
 #include <lmp/space/concepts.hpp>
 
 namespace lmp {
@@ -39,7 +39,7 @@ class LinearIndex {
 
   /// The nearest state's number. \throws std::logic_error on an empty index.
   [[nodiscard]] std::size_t nearest(const State& q) const {
-    if (live() == 0) throw std::logic_error("LinearIndex::nearest: the index is empty");
+    if (live() == 0) throw Error("LinearIndex::nearest: the index is empty");
     std::size_t best = 0;
     Scalar best_distance = std::numeric_limits<Scalar>::infinity();
     for (std::size_t i = 0; i < states_.size(); ++i) {

@@ -5,8 +5,9 @@
 #include <cmath>
 #include <cstddef>
 #include <span>
-#include <stdexcept>
 #include <vector>
+
+#include <lmp/error.hpp>
 
 namespace lmp::nn {
 
@@ -27,7 +28,7 @@ class Adam {
   template <class T>
   void step(std::span<T> parameters, std::span<const T> gradient) {
     if (parameters.size() != m_.size() || gradient.size() != m_.size()) {
-      throw std::invalid_argument("Adam::step: parameter and gradient sizes differ from the optimiser's");
+      throw Error("Adam::step: parameter and gradient sizes differ from the optimiser's");
     }
     ++t_;
     const double c1 = 1 - std::pow(params_.beta1, double(t_));

@@ -7,8 +7,10 @@
 
 #include <lmp/nn/activation.hpp>
 #include <lmp/nn/conv2d.hpp>
+#include <lmp/nn/flatten.hpp>
 #include <lmp/nn/linear.hpp>
 #include <lmp/nn/local_motion_net.hpp>
+#include <lmp/nn/max_pool2d.hpp>
 #include <lmp/nn/sequential.hpp>
 
 namespace lmp::nn {

@@ -7,13 +7,14 @@
 #include <array>
 #include <cstddef>
 #include <span>
-#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
 
+#include <lmp/error.hpp>
 #include <lmp/nn/activation.hpp>
 #include <lmp/nn/concepts.hpp>
+#include <lmp/nn/dropout.hpp>
 #include <lmp/nn/linear.hpp>
 #include <lmp/nn/sequential.hpp>
 
@@ -52,6 +53,8 @@ class LocalMotionNet {
   static constexpr int hidden2 = Arch::hidden2;
   static_assert(std::is_same_v<typename Trunk::In, Shape<1, patch_size, patch_size>>,
                 "LocalMotionNet: the trunk must take a 1 x patch_size x patch_size patch");
+  static_assert(Arch::trunk_names.size() == Trunk::parameterised_layer_count,
+                "LocalMotionNet: Arch::trunk_names needs one name per trunk layer with parameters");
   using Head = Sequential<Linear<feature_size + motion_size, hidden1>, Relu<Shape<hidden1>>,
                           Dropout<Shape<hidden1>, Arch::head_dropout_percent>, Linear<hidden1, hidden2>,
                           Relu<Shape<hidden2>>, Linear<hidden2, 3>>;  // outputs: 2 logits, regression
@@ -101,7 +104,7 @@ class LocalMotionNet {
   /// The head for many motions from one feature vector: the features' share of fc1 is computed
   /// once, then the motions go through in blocks of `block` as matrix products.
   void head(const Features& f, std::span<const Motion> motions, std::span<Estimate<T>> out) const {
-    if (out.size() < motions.size()) throw std::invalid_argument("LocalMotionNet::head: output span too short");
+    if (out.size() < motions.size()) throw Error("LocalMotionNet::head: output span too short");
     const HeadWeights h(parameters_.data() + trunk_parameters);
     Eigen::Matrix<T, hidden1, 1> base = h.b1;
     base.noalias() += h.w1.template leftCols<feature_size>() * f;
@@ -158,15 +161,15 @@ class LocalMotionNet {
   static std::vector<TensorSpec> tensors_with_names(std::vector<std::string>& names) {
     std::vector<TensorSpec> specs;
     names.clear();
-    std::size_t k = 0;
-    for (auto [layer, spec] : Trunk::tensors()) {
-      (void)layer;
-      names.push_back("trunk." + std::string(Arch::trunk_names[k / 2]) + "." + std::string(spec.suffix));
-      specs.push_back(spec);
-      ++k;
+    const auto trunk = Trunk::tensors();
+    std::size_t rank = 0;  // of the tensor's layer among the layers with parameters
+    for (std::size_t i = 0; i < trunk.size(); ++i) {
+      if (i > 0 && trunk[i].first != trunk[i - 1].first) ++rank;
+      names.push_back("trunk." + std::string(Arch::trunk_names[rank]) + "." + std::string(trunk[i].second.suffix));
+      specs.push_back(trunk[i].second);
     }
     const char* head_names[] = {"fc1", "fc2"};
-    k = 0;
+    std::size_t k = 0;
     for (auto [layer, spec] : Head::tensors()) {
       spec.offset += trunk_parameters;
       if (layer + 1 < Head::layer_count) {

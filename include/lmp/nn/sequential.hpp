@@ -51,6 +51,7 @@ class Sequential {
   template <std::size_t I>
   using LayerAt = std::tuple_element_t<I, Tuple>;
   static constexpr std::size_t layer_count = count;
+  static constexpr std::size_t parameterised_layer_count = ((Ls::parameter_count > 0 ? 1u : 0u) + ...);
 
   /// Where each layer's parameters, output and scratch start in the flat arrays.
   static constexpr auto parameter_offsets = offsets({Ls::parameter_count...});

@@ -7,12 +7,12 @@
 #include <cmath>
 #include <cstdint>
 #include <span>
-#include <stdexcept>
-#include <thread>
 #include <vector>
 
+#include <lmp/error.hpp>
 #include <lmp/nn/adam.hpp>
 #include <lmp/nn/local_motion_net.hpp>
+#include <lmp/parallel.hpp>
 #include <lmp/random.hpp>
 
 namespace lmp::nn {
@@ -53,9 +53,9 @@ class Trainer {
 
   Trainer(Net& net, AdamParams adam = {}, int threads = 1, std::uint64_t seed = 0, double regression_weight = 1)
       : net_(net), adam_(Net::parameter_count, adam), seed_(seed), regression_weight_(regression_weight) {
-    if (threads < 1) throw std::invalid_argument("Trainer: the thread count must be at least 1");
+    if (threads < 1) throw Error("Trainer: the thread count must be at least 1");
     if (!(regression_weight >= 0) || !std::isfinite(regression_weight)) {
-      throw std::invalid_argument("Trainer: the regression weight must be finite and not negative");
+      throw Error("Trainer: the regression weight must be finite and not negative");
     }
     workers_.resize(std::size_t(threads));
   }
@@ -71,7 +71,7 @@ class Trainer {
   /// The batch's loss and, in gradient(), its gradient with respect to the parameters; with
   /// `training`, dropout is on (the masks of the next step()).
   LossTerms loss_and_gradient(std::span<const Sample> batch, bool training) {
-    if (batch.empty()) throw std::invalid_argument("Trainer: empty batch");
+    if (batch.empty()) throw Error("Trainer: empty batch");
     const LossTerms loss = accumulate(batch, training, true);
     std::vector<T>& sum = workers_[0].gradient;
     for (std::size_t w = 1; w < workers_.size(); ++w) {
@@ -107,7 +107,7 @@ class Trainer {
       const std::size_t end = batch.size() * (w + 1) / workers_.size();
       for (std::size_t i = begin; i < end; ++i) {
         const Sample& s = batch[i];
-        Rng masks(seed_ ^ (0x9e3779b97f4a7c15ull * (std::uint64_t(steps_) + 1)) ^ (std::uint64_t(i) << 32));
+        Rng masks(derive_seed(seed_, std::uint64_t(steps_)) ^ (std::uint64_t(i) << 32));
         const Eigen::Matrix<T, 3, 1> out = net_.forward(s.patch, s.motion, worker.ws, {training, &masks});
         // Cross-entropy with the label at index 0 (success) or 1, computed stably.
         const double l0 = double(out[0]), l1 = double(out[1]);
@@ -127,14 +127,9 @@ class Trainer {
         if (with_gradient) net_.backward(s.patch, grad, worker.ws, worker.gradient);
       }
     };
-    if (workers_.size() == 1) {
-      work(0);
-    } else {
-      std::vector<std::thread> pool;
-      for (std::size_t w = 1; w < workers_.size(); ++w) pool.emplace_back(work, w);
-      work(0);
-      for (auto& t : pool) t.join();
-    }
+    // Worker w sums the gradient of its own slice, and the slices are added in order: the same
+    // result for any scheduling.
+    parallel_for(workers_.size(), int(workers_.size()), work);
     LossTerms loss{.regression_weight = regression_weight_};
     for (const Worker& w : workers_) {
       loss.cross_entropy += w.cross_entropy / n;

@@ -16,13 +16,12 @@
 
 namespace lmp::nn {
 
-namespace detail {
+/// A tensor shape as text, "[2, 3]", for messages.
 inline std::string shape_text(const std::vector<std::size_t>& shape) {
   std::string s = "[";
   for (std::size_t i = 0; i < shape.size(); ++i) s += (i ? ", " : "") + std::to_string(shape[i]);
   return s + "]";
 }
-}  // namespace detail
 
 /// The architecture a weight file declares in its metadata ("" if none).
 inline std::string architecture_of(const Safetensors& file) {
@@ -51,8 +50,8 @@ void load_weights(LocalMotionNet<Arch, T>& net, const Safetensors& file, const s
     if (it == file.tensors.end()) throw Error(name + ": missing tensor '" + names[i] + "'");
     const std::string where = name + ": tensor '" + names[i] + "'";
     if (it->second.shape != specs[i].shape) {
-      throw Error(where + " has shape " + detail::shape_text(it->second.shape) + ", expected " +
-                  detail::shape_text(specs[i].shape));
+      throw Error(where + " has shape " + shape_text(it->second.shape) + ", expected " +
+                  shape_text(specs[i].shape));
     }
     const std::vector<float> values = it->second.floats(where);
     for (std::size_t k = 0; k < values.size(); ++k) {

@@ -5,17 +5,16 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
-#include <type_traits>
 #include <vector>
 
 #include <lmp/model/concepts.hpp>
-#include <lmp/space/se2.hpp>
+#include <lmp/space/so2.hpp>
 
 namespace lmp {
 
-/// A goal region: states within `tolerance` of `state` in the space's metric; for poses, the
-/// position within `tolerance` metres and, if `heading_tolerance` is finite, the heading within
-/// that many radians (the default ignores the heading).
+/// A goal region: states within `tolerance` of `state` in the space's metric; for poses
+/// (PoseState), the position within `tolerance` metres and, if `heading_tolerance` is finite,
+/// the heading within that many radians (the default ignores the heading).
 template <class State>
 struct Goal {
   State state;
@@ -23,13 +22,20 @@ struct Goal {
   double heading_tolerance = std::numeric_limits<double>::infinity();
 };
 
+/// A state with a position and a heading, such as Pose2 or a user's own pose type: goals on
+/// such states compare positions and headings apart.
+template <class State>
+concept PoseState = requires(const State& q) {
+  { (q.position() - q.position()).norm() } -> std::convertible_to<double>;
+  { q.theta } -> std::convertible_to<double>;
+};
+
 /// Whether q lies in the goal region.
 template <class Space, class State>
 bool reaches(const Space& space, const Goal<State>& goal, const State& q) {
-  if constexpr (std::is_same_v<State, Pose2<double>>) {
-    const double dx = q.x - goal.state.x, dy = q.y - goal.state.y;
-    return std::sqrt(dx * dx + dy * dy) <= goal.tolerance &&
-           std::abs(angle_difference(q.theta, goal.state.theta)) <= goal.heading_tolerance;
+  if constexpr (PoseState<State>) {
+    return double((q.position() - goal.state.position()).norm()) <= goal.tolerance &&
+           std::abs(angle_difference(double(q.theta), double(goal.state.theta))) <= goal.heading_tolerance;
   } else {
     return space.distance(q, goal.state) <= goal.tolerance;
   }

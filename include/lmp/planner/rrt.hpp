@@ -17,8 +17,8 @@
 #include <lmp/nearest/concepts.hpp>
 #include <lmp/nearest/kd_tree.hpp>
 #include <lmp/planner/budget.hpp>
+#include <lmp/planner/core.hpp>
 #include <lmp/planner/plan.hpp>
-#include <lmp/planner/tree.hpp>
 #include <lmp/random.hpp>
 #include <lmp/space/concepts.hpp>
 
@@ -75,7 +75,7 @@ class Rrt {
     };
     while (!clock.exhausted(progress())) {
       ++stats.iterations;
-      const State sample = uniform01(rng) < params_.goal_bias ? goal.state : space_.sample(rng);
+      const State sample = detail::sample_with_goal_bias(space_, goal, params_.goal_bias, rng);
       const std::size_t from = nearest.nearest(sample);
       const State to = space_.steer(tree[from].state, sample, params_.range);
       const double length = space_.distance(tree[from].state, to);

@@ -17,8 +17,8 @@
 #include <lmp/nearest/concepts.hpp>
 #include <lmp/nearest/kd_tree.hpp>
 #include <lmp/planner/budget.hpp>
+#include <lmp/planner/core.hpp>
 #include <lmp/planner/plan.hpp>
-#include <lmp/planner/tree.hpp>
 #include <lmp/random.hpp>
 
 namespace lmp {
@@ -56,6 +56,8 @@ class RrtStar {
   /// The edges of the last solve()'s tree.
   [[nodiscard]] std::vector<TreeEdge<State>> tree_edges() const { return detail::tree_edges(tree_); }
 
+  /// Plans from start toward the goal until the budget ends; the plan is the cheapest path
+  /// into the goal region found. \throws lmp::Error if the start or the goal lies outside the space.
   Plan<State> solve(const State& start, const Goal<State>& goal) {
     detail::check_query(space_, start, goal);
     Rng rng(params_.seed);
@@ -64,76 +66,27 @@ class RrtStar {
     Plan<State> plan;
     PlannerStats& stats = plan.stats;
     detail::BudgetTracker clock(params_.budget);
-    add(nearest, start, 0, {1, 0}, 0, 0);
+    add(nearest, start, {0, {1, 0}, 0});
     std::vector<std::size_t> goal_nodes;
     if (reaches(space_, goal, start)) goal_nodes.push_back(0);
     double best = goal_nodes.empty() ? std::numeric_limits<double>::infinity() : 0.0;
-    std::vector<std::size_t> near, rewire;
-    std::vector<State> targets;
-    std::vector<MotionEstimate> estimates;
-    constexpr double d = S::dimension;
     const auto progress = [&] { return PlanningProgress{.iterations = stats.iterations, .tree_size = tree_.size(), .best_cost = best}; };
     while (!clock.exhausted(progress())) {
       ++stats.iterations;
-      const State sample = uniform01(rng) < params_.goal_bias ? goal.state : space_.sample(rng);
+      const State sample = detail::sample_with_goal_bias(space_, goal, params_.goal_bias, rng);
       const std::size_t closest = nearest.nearest(sample);
       const State q = space_.steer(tree_[closest].state, sample, params_.range);
       if (!(space_.distance(tree_[closest].state, q) > 0)) continue;
-      const double n = double(tree_.size());
-      const double radius = std::min(params_.range, params_.gamma * std::pow(std::log(n + 1) / (n + 1), 1 / d));
-      nearest.within(q, radius, near);
-      if (std::find(near.begin(), near.end(), closest) == near.end()) near.push_back(closest);
-      // Choose the parent: the cheapest feasible edge into q.
-      std::optional<std::size_t> parent;
-      MotionEstimate parent_estimate;
-      double parent_edge = 0, parent_cost = std::numeric_limits<double>::infinity();
-      for (const std::size_t i : near) {
-        const double length = space_.distance(tree_[i].state, q);
-        if (tree_[i].cost >= parent_cost) continue;  // edge costs are non-negative: no better
-        if (!in_range(model_, tree_[i].state, q)) {
-          ++stats.rejected_out_of_range;
-          continue;
-        }
-        const MotionEstimate e = model_.estimate(features(i, stats), tree_[i].state, q);
-        ++stats.estimate_calls;
-        if (!(e.success > params_.tau)) {
-          ++stats.rejected_infeasible;
-          continue;
-        }
-        const double c = cost_(e, length);
-        if (tree_[i].cost + c < parent_cost) parent = i, parent_estimate = e, parent_edge = c, parent_cost = tree_[i].cost + c;
-      }
-      if (!parent) continue;
-      const std::size_t added = add(nearest, q, *parent, parent_estimate, parent_edge, parent_cost);
-      // Rewire: q becomes the parent of the neighbours it makes cheaper (one batched estimate).
-      rewire.clear();
-      targets.clear();
-      for (const std::size_t i : near) {
-        if (i == *parent || tree_[i].cost <= parent_cost) continue;  // q cannot make it cheaper
-        if (!in_range(model_, q, tree_[i].state)) {
-          ++stats.rejected_out_of_range;
-          continue;
-        }
-        rewire.push_back(i);
-        targets.push_back(tree_[i].state);
-      }
-      estimates.resize(targets.size());
-      if (!targets.empty()) estimate_all<M, State, State>(model_, features(added, stats), q, targets, estimates);
-      stats.estimate_calls += targets.size();
-      for (std::size_t k = 0; k < rewire.size(); ++k) {
-        const std::size_t i = rewire[k];
-        if (!(estimates[k].success > params_.tau)) {
-          ++stats.rejected_infeasible;
-          continue;
-        }
-        const double c = cost_(estimates[k], space_.distance(q, tree_[i].state));
-        // Strictly cheaper only: an ancestor of q costs no more than q, so no cycle can form.
-        if (parent_cost + c < tree_[i].cost) reparent(i, added, estimates[k], c);
-      }
+      neighbours(nearest, q, closest);
+      const auto edge = choose_parent(q, stats);
+      if (!edge) continue;
+      const std::size_t added = add(nearest, q, *edge);
+      rewire(added, stats);
       if (reaches(space_, goal, q)) {
         goal_nodes.push_back(added);
         if (std::isnan(stats.first_solution_seconds)) stats.first_solution_seconds = clock.wall_seconds();
       }
+      // Rewiring may have made any goal node cheaper, not only the new one.
       double now_best = best;
       for (const std::size_t g : goal_nodes) now_best = std::min(now_best, tree_[g].cost);
       if (now_best < best) {
@@ -145,11 +98,9 @@ class RrtStar {
     stats.seconds = clock.wall_seconds();
     clock.finish(progress());
     if (!goal_nodes.empty()) {
-      std::size_t end = goal_nodes.front();
-      for (const std::size_t g : goal_nodes) {
-        if (tree_[g].cost < tree_[end].cost) end = g;
-      }
-      detail::extract_path(tree_, end, plan);
+      const auto cheapest = std::min_element(goal_nodes.begin(), goal_nodes.end(),
+                                             [&](std::size_t a, std::size_t b) { return tree_[a].cost < tree_[b].cost; });
+      detail::extract_path(tree_, *cheapest, plan);
     }
     return plan;
   }
@@ -165,12 +116,83 @@ class RrtStar {
     std::optional<typename M::Features> features;
   };
 
-  std::size_t add(Nearest& nearest, const State& q, std::size_t parent, MotionEstimate e, double edge_cost, double cost) {
-    tree_.push_back({q, parent, e, edge_cost, cost, {}, std::nullopt});
+  /// An edge into a state: from which node, its estimate and its cost.
+  struct Edge {
+    std::size_t from;
+    MotionEstimate estimate;
+    double cost;
+  };
+
+  std::size_t add(Nearest& nearest, const State& q, const Edge& in) {
+    const double cost = tree_.empty() ? 0.0 : tree_[in.from].cost + in.cost;
+    tree_.push_back({q, in.from, in.estimate, in.cost, cost, {}, std::nullopt});
     nearest.add(q);
     const std::size_t id = tree_.size() - 1;
-    if (id != 0) tree_[parent].children.push_back(id);
+    if (id != 0) tree_[in.from].children.push_back(id);
     return id;
+  }
+
+  // The nodes within r(n) = min(range, gamma (log n / n)^(1/d)) of q, and the closest node
+  // always (it is within range, so q has at least one candidate parent).
+  void neighbours(const Nearest& nearest, const State& q, std::size_t closest) {
+    constexpr double d = S::dimension;
+    const double n = double(tree_.size());
+    const double radius = std::min(params_.range, params_.gamma * std::pow(std::log(n + 1) / (n + 1), 1 / d));
+    nearest.within(q, radius, near_);
+    if (std::find(near_.begin(), near_.end(), closest) == near_.end()) near_.push_back(closest);
+  }
+
+  // The cheapest feasible edge into q from the neighbours. A neighbour already as costly as the
+  // best so far cannot win (edge costs are non-negative) and is not estimated.
+  std::optional<Edge> choose_parent(const State& q, PlannerStats& stats) {
+    std::optional<Edge> best;
+    double best_cost = std::numeric_limits<double>::infinity();
+    for (const std::size_t i : near_) {
+      if (tree_[i].cost >= best_cost) continue;
+      if (!in_range(model_, tree_[i].state, q)) {
+        ++stats.rejected_out_of_range;
+        continue;
+      }
+      const MotionEstimate e = model_.estimate(features(i, stats), tree_[i].state, q);
+      ++stats.estimate_calls;
+      if (!(e.success > params_.tau)) {
+        ++stats.rejected_infeasible;
+        continue;
+      }
+      const double c = cost_(e, space_.distance(tree_[i].state, q));
+      if (tree_[i].cost + c < best_cost) best = Edge{i, e, c}, best_cost = tree_[i].cost + c;
+    }
+    return best;
+  }
+
+  // The new node q becomes the parent of the neighbours it makes strictly cheaper; their edges
+  // from q are estimated in one batch. Strictly cheaper only: an ancestor of q costs no more
+  // than q, so no cycle can form.
+  void rewire(std::size_t q, PlannerStats& stats) {
+    rewired_.clear();
+    targets_.clear();
+    for (const std::size_t i : near_) {
+      if (i == tree_[q].parent || tree_[i].cost <= tree_[q].cost) continue;  // q cannot make it cheaper
+      if (!in_range(model_, tree_[q].state, tree_[i].state)) {
+        ++stats.rejected_out_of_range;
+        continue;
+      }
+      rewired_.push_back(i);
+      targets_.push_back(tree_[i].state);
+    }
+    if (targets_.empty()) return;
+    estimates_.resize(targets_.size());
+    estimate_all<M, State, State>(model_, features(q, stats), tree_[q].state, targets_, estimates_);
+    stats.estimate_calls += targets_.size();
+    for (std::size_t k = 0; k < rewired_.size(); ++k) {
+      const std::size_t i = rewired_[k];
+      if (!(estimates_[k].success > params_.tau)) {
+        ++stats.rejected_infeasible;
+        continue;
+      }
+      const double c = cost_(estimates_[k], space_.distance(tree_[q].state, tree_[i].state));
+      if (tree_[q].cost + c < tree_[i].cost) reparent(i, {q, estimates_[k], c});
+    }
   }
 
   const typename M::Features& features(std::size_t i, PlannerStats& stats) {
@@ -178,13 +200,13 @@ class RrtStar {
   }
 
   // Moves node i under new_parent and updates the costs of its whole subtree.
-  void reparent(std::size_t i, std::size_t new_parent, const MotionEstimate& e, double edge_cost) {
+  void reparent(std::size_t i, const Edge& in) {
     auto& siblings = tree_[tree_[i].parent].children;
     siblings.erase(std::find(siblings.begin(), siblings.end(), i));
-    tree_[i].parent = new_parent;
-    tree_[i].incoming = e;
-    tree_[i].edge_cost = edge_cost;
-    tree_[new_parent].children.push_back(i);
+    tree_[i].parent = in.from;
+    tree_[i].incoming = in.estimate;
+    tree_[i].edge_cost = in.cost;
+    tree_[in.from].children.push_back(i);
     std::vector<std::size_t> stack{i};
     while (!stack.empty()) {
       const std::size_t j = stack.back();
@@ -199,6 +221,10 @@ class RrtStar {
   C cost_;
   RrtStarParams params_;
   std::vector<Node> tree_;
+  // Scratch of one iteration, kept to reuse its memory.
+  std::vector<std::size_t> near_, rewired_;
+  std::vector<State> targets_;
+  std::vector<MotionEstimate> estimates_;
 };
 
 }  // namespace lmp

@@ -18,8 +18,8 @@
 #include <lmp/nearest/concepts.hpp>
 #include <lmp/nearest/kd_tree.hpp>
 #include <lmp/planner/budget.hpp>
+#include <lmp/planner/core.hpp>
 #include <lmp/planner/plan.hpp>
-#include <lmp/planner/tree.hpp>
 #include <lmp/random.hpp>
 #include <lmp/space/control.hpp>
 
@@ -94,61 +94,17 @@ class Sst {
     };
     improve(0);
 
-    std::vector<std::size_t> near;
-    std::vector<Control> controls(params_.controls);
-    std::vector<State> ends(params_.controls);
-    std::vector<MotionEstimate> estimates(params_.controls);
     const auto progress = [&] {
       return PlanningProgress{.iterations = stats.iterations, .tree_size = tree_.size() - free_.size(), .best_cost = best.cost};
     };
     while (!clock.exhausted(progress())) {
       ++stats.iterations;
-      const State sample = uniform01(rng) < params_.goal_bias ? goal.state : space.sample(rng);
-      const std::size_t from = select(active, sample, near);
-
-      // K controls from the selected node, those that stay in bounds estimated in one batch.
-      controls.clear(), ends.clear();
-      for (std::size_t k = 0; k < params_.controls; ++k) {
-        const Control u = system_.sample_control(rng);
-        const State end = system_.propagate(node_at(from).state, u);
-        if (!space.contains(end) || !in_range(model_, node_at(from).state, u)) {
-          ++stats.rejected_out_of_range;
-          continue;
-        }
-        controls.push_back(u), ends.push_back(end);
-      }
-      if (controls.empty()) continue;
-      estimates.resize(controls.size());
-      estimate_all<M, State, Control>(model_, features(from, stats), node_at(from).state, controls, estimates);
-      stats.estimate_calls += controls.size();
-      std::optional<std::size_t> chosen;
-      double chosen_distance = std::numeric_limits<double>::infinity();
-      for (std::size_t k = 0; k < controls.size(); ++k) {
-        if (!(estimates[k].success > params_.tau)) {
-          ++stats.rejected_infeasible;
-          continue;
-        }
-        const double d = space.distance(ends[k], sample);
-        if (d < chosen_distance) chosen = k, chosen_distance = d;
-      }
-      if (!chosen) continue;
-
-      const std::size_t k = *chosen;
-      const double edge_cost = cost_(estimates[k], space.distance(node_at(from).state, ends[k]));
-      const double cost = node_at(from).cost + edge_cost;
-      // Witness test: keep the new node only if it is the cheapest near its witness.
-      std::size_t witness = witnesses.nearest(ends[k]);
-      if (space.distance(ends[k], witnesses.state(witness)) > params_.pruning_radius) {
-        witness = witnesses.add(ends[k]);
-        witness_rep_.push_back(none);
-      }
-      const std::size_t rep = witness_rep_[witness];
-      if (rep != none && !(cost < node_at(rep).cost)) continue;
-      const std::size_t added = add_node(active, {.state = ends[k], .parent = from, .control = controls[k],
-                                                  .incoming = estimates[k], .edge_cost = edge_cost, .cost = cost});
-      witness_rep_[witness] = added;
-      if (rep != none) deactivate(active, rep, stats);
-      improve(added);
+      const State sample = detail::sample_with_goal_bias(space, goal, params_.goal_bias, rng);
+      const std::size_t from = select(active, sample);
+      const auto motion = expand(from, sample, rng, stats);
+      if (!motion) continue;
+      const auto added = keep_if_cheapest_near_witness(active, witnesses, from, *motion, stats);
+      if (added) improve(*added);
     }
     stats.tree_size = tree_.size() - free_.size();
     stats.seconds = clock.wall_seconds();
@@ -195,14 +151,74 @@ class Sst {
   }
 
   // The cheapest active node within the selection radius of the sample, else the nearest one.
-  std::size_t select(const Nearest& active, const State& sample, std::vector<std::size_t>& near) const {
-    active.within(sample, params_.selection_radius, near);
-    if (near.empty()) return active_node_[active.nearest(sample)];
-    std::size_t best = active_node_[near.front()];
-    for (const std::size_t a : near) {
+  std::size_t select(const Nearest& active, const State& sample) {
+    active.within(sample, params_.selection_radius, near_);
+    if (near_.empty()) return active_node_[active.nearest(sample)];
+    std::size_t best = active_node_[near_.front()];
+    for (const std::size_t a : near_) {
       if (tree_[active_node_[a]].cost < tree_[best].cost) best = active_node_[a];
     }
     return best;
+  }
+
+  /// A candidate motion out of a node: its control, where it ends and its estimate.
+  struct Candidate {
+    Control control;
+    State end;
+    MotionEstimate estimate;
+  };
+
+  // K controls from node `from`; those that stay in bounds and in the model's range are
+  // estimated in one batch, and the feasible one (success > tau) ending nearest the sample wins.
+  std::optional<Candidate> expand(std::size_t from, const State& sample, Rng& rng, PlannerStats& stats) {
+    const State& q = tree_[from].state;
+    controls_.clear(), ends_.clear();
+    for (std::size_t k = 0; k < params_.controls; ++k) {
+      const Control u = system_.sample_control(rng);
+      const State end = system_.propagate(q, u);
+      if (!system_.space().contains(end) || !in_range(model_, q, u)) {
+        ++stats.rejected_out_of_range;
+        continue;
+      }
+      controls_.push_back(u), ends_.push_back(end);
+    }
+    if (controls_.empty()) return std::nullopt;
+    estimates_.resize(controls_.size());
+    estimate_all<M, State, Control>(model_, features(from, stats), q, controls_, estimates_);
+    stats.estimate_calls += controls_.size();
+    std::optional<Candidate> chosen;
+    double chosen_distance = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < controls_.size(); ++k) {
+      if (!(estimates_[k].success > params_.tau)) {
+        ++stats.rejected_infeasible;
+        continue;
+      }
+      const double d = system_.space().distance(ends_[k], sample);
+      if (d < chosen_distance) chosen = Candidate{controls_[k], ends_[k], estimates_[k]}, chosen_distance = d;
+    }
+    return chosen;
+  }
+
+  // The witness test: the motion's end joins the tree only if it is the cheapest node near its
+  // witness (a new witness if none lies within the pruning radius); the node it beats turns
+  // inactive. Returns the new node, if any.
+  std::optional<std::size_t> keep_if_cheapest_near_witness(Nearest& active, Nearest& witnesses, std::size_t from,
+                                                           const Candidate& m, PlannerStats& stats) {
+    const Space& space = system_.space();
+    const double edge_cost = cost_(m.estimate, space.distance(tree_[from].state, m.end));
+    const double cost = tree_[from].cost + edge_cost;
+    std::size_t witness = witnesses.nearest(m.end);
+    if (space.distance(m.end, witnesses.state(witness)) > params_.pruning_radius) {
+      witness = witnesses.add(m.end);
+      witness_rep_.push_back(none);
+    }
+    const std::size_t rep = witness_rep_[witness];
+    if (rep != none && !(cost < tree_[rep].cost)) return std::nullopt;
+    const std::size_t added = add_node(active, {.state = m.end, .parent = from, .control = m.control,
+                                                .incoming = m.estimate, .edge_cost = edge_cost, .cost = cost});
+    witness_rep_[witness] = added;
+    if (rep != none) deactivate(active, rep, stats);
+    return added;
   }
 
   const typename M::Features& features(std::size_t i, PlannerStats& stats) {
@@ -233,6 +249,11 @@ class Sst {
   std::vector<std::size_t> free_;         ///< slots of removed nodes
   std::vector<std::size_t> active_node_;  ///< active-index number -> node
   std::vector<std::size_t> witness_rep_;  ///< witness -> its representative node, or none
+  // Scratch of one iteration, kept to reuse its memory.
+  std::vector<std::size_t> near_;
+  std::vector<Control> controls_;
+  std::vector<State> ends_;
+  std::vector<MotionEstimate> estimates_;
 };
 
 }  // namespace lmp

@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include <lmp/data/dataset.hpp>
+#include <lmp/sim/failure.hpp>
 #include <lmp/space/se2.hpp>
 
 namespace lmp::sim {
@@ -12,7 +12,7 @@ namespace lmp::sim {
 /// What happened to one motion of a plan when it ran in a simulator.
 struct SegmentRun {
   bool success = false;
-  data::Failure failure = data::Failure::none;
+  Failure failure = Failure::none;
   double duration = 0;  ///< seconds (the rover's measured time; the diffdrive's until contact)
   Pose2<double> end;    ///< the pose it ended at
 };

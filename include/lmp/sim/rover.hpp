@@ -15,7 +15,6 @@
 #include <string>
 #include <vector>
 
-#include <lmp/data/dataset.hpp>
 #include <lmp/error.hpp>
 #include <lmp/sim/execution.hpp>
 #include <lmp/space/se2.hpp>
@@ -42,7 +41,7 @@ struct RoverParameters {
 /// The outcome of one motion: success within the tolerance, or a failure reason.
 struct RoverOutcome {
   bool success = false;
-  data::Failure failure = data::Failure::none;
+  Failure failure = Failure::none;
   double duration = 0;  ///< seconds until within the tolerance (success) or until the failure
   Pose2<double> end;
 };
@@ -143,12 +142,12 @@ class RoverSimulator {
       out.duration = t;
       const Eigen::Vector2d to_go = target - q.position();
       if (to_go.norm() <= p_.tolerance) return out.success = true, out;
-      if (up_z() < p_.flip_cos) return out.failure = data::Failure::flipped, out;
-      if (!map_.contains(q.x, q.y)) return out.failure = data::Failure::off_map, out;
-      if (t >= p_.timeout) return out.failure = data::Failure::timeout, out;
+      if (up_z() < p_.flip_cos) return out.failure = Failure::flipped, out;
+      if (!map_.contains(q.x, q.y)) return out.failure = Failure::off_map, out;
+      if (t >= p_.timeout) return out.failure = Failure::timeout, out;
       if (t - anchor_time >= p_.stuck_seconds) {
         if ((q.position() - anchor.position()).norm() < 0.01 && std::abs(angle_difference(q.theta, anchor.theta)) < 0.0524) {
-          return out.failure = data::Failure::stuck, out;
+          return out.failure = Failure::stuck, out;
         }
         anchor = q, anchor_time = t;
       }

@@ -109,25 +109,30 @@ inline Heightmap heightmap_from_npy(const NpyArray& array, const HeightmapFileOp
   }
 }
 
+/// The heightmap file formats, by extension (either case).
+enum class HeightmapFormat { png, npy };
+
+/// The format of a heightmap file from its name. \throws lmp::Error for other extensions.
+inline HeightmapFormat heightmap_format(const std::filesystem::path& path) {
+  const std::string ext = detail::lower_extension(path);
+  if (ext == "png") return HeightmapFormat::png;
+  if (ext == "npy") return HeightmapFormat::npy;
+  throw Error(path.string() + ": unsupported heightmap format '." + ext + "'; use .png or .npy");
+}
+
 /// Reads a heightmap from a .png or .npy file. \throws lmp::Error naming the file and problem.
 inline Heightmap read_heightmap(const std::filesystem::path& path,
                                 const HeightmapFileOptions& options) {
-  const std::string ext = detail::lower_extension(path);
-  if (ext == "png") return heightmap_from_image(read_png(path), options, path.string());
-  if (ext == "npy") return heightmap_from_npy(read_npy(path), options, path.string());
-  throw Error(path.string() + ": unsupported heightmap format '." + ext + "'; use .png or .npy");
+  if (heightmap_format(path) == HeightmapFormat::png) return heightmap_from_image(read_png(path), options, path.string());
+  return heightmap_from_npy(read_npy(path), options, path.string());
 }
 
 /// Writes a heightmap to a .png or .npy file, atomically.
 inline void write_heightmap(const std::filesystem::path& path, const Heightmap& map,
                             const HeightmapFileOptions& options = {}) {
-  const std::string ext = detail::lower_extension(path);
-  if (ext == "png") return write_png(path, heightmap_to_image(map, options, path.string()));
-  if (ext == "npy") {
-    const std::size_t shape[] = {std::size_t(map.rows()), std::size_t(map.cols())};
-    return write_npy(path, shape, {map.heights().data(), std::size_t(map.heights().size())});
-  }
-  throw Error(path.string() + ": unsupported heightmap format '." + ext + "'; use .png or .npy");
+  if (heightmap_format(path) == HeightmapFormat::png) return write_png(path, heightmap_to_image(map, options, path.string()));
+  const std::size_t shape[] = {std::size_t(map.rows()), std::size_t(map.cols())};
+  write_npy(path, shape, {map.heights().data(), std::size_t(map.heights().size())});
 }
 
 }  // namespace lmp

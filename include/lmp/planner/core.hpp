@@ -4,11 +4,16 @@
 
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include <lmp/error.hpp>
 #include <lmp/planner/plan.hpp>
+#include <lmp/random.hpp>
+
+// What every tree planner shares: checks of its parameters and queries, goal-biased sampling,
+// per-node feature caching, path extraction and the tree's edges for pictures.
 
 namespace lmp::detail {
 
@@ -31,6 +36,17 @@ void check_query(const Space& space, const State& start, const Goal<State>& goal
   if (!space.contains(goal.state)) throw Error("planner: the goal lies outside the space's bounds");
   if (!(goal.tolerance >= 0)) throw Error("planner: the goal tolerance must be non-negative");
   if (!(goal.heading_tolerance >= 0)) throw Error("planner: the goal's heading tolerance must be non-negative");
+  if constexpr (!PoseState<State>) {
+    if (goal.heading_tolerance < std::numeric_limits<double>::infinity()) {
+      throw Error("planner: a goal heading tolerance needs states with a heading (see PoseState)");
+    }
+  }
+}
+
+/// A sample of the space, or the goal state itself with probability goal_bias.
+template <class Space, class State>
+State sample_with_goal_bias(const Space& space, const Goal<State>& goal, double goal_bias, Rng& rng) {
+  return uniform01(rng) < goal_bias ? goal.state : space.sample(rng);
 }
 
 /// Fills `plan` with the path from the root (node 0) to node `end` of a tree whose nodes hold

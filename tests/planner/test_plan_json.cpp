@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include <lmp/io/plan_json.hpp>
+#include <lmp/planner/plan_json.hpp>
 
 namespace {
 lmp::ControlPlan<lmp::Pose2<double>, lmp::Twist> two_edges() {

@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+
+#include <lmp/space/se2.hpp>
+#include <lmp/space/unicycle.hpp>
+
+namespace lmp {
+
+/// Motions as relative targets for planning over positions with the heading held fixed (the
+/// rover setup, Guzzi et al. 2020 Sec. V-A): the motion from q1 to q2 is encoded as the target
+/// (x forward, y left) in metres in the robot frame at `heading`. Targets nearer than
+/// min_range or farther than max_range are outside what the data holds: infeasible.
+struct FixedHeadingTargets {
+  using State = Eigen::Vector2d;
+  using Motion = Eigen::Vector2d;
+  double heading = 0;
+  double min_range = 0.15;
+  double max_range = 0.5;
+
+  [[nodiscard]] Pose2<double> pose(const State& q) const { return {q.x(), q.y(), heading}; }
+  [[nodiscard]] bool in_range(const State& q1, const Motion& q2) const {
+    const double d = (q2 - q1).norm();
+    return d >= min_range && d <= max_range;
+  }
+  [[nodiscard]] Eigen::Vector2d encode(const State& q1, const Motion& q2) const {
+    const Eigen::Vector2d d = q2 - q1;
+    const double c = std::cos(heading), s = std::sin(heading);
+    return {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
+  }
+};
+
+/// Motions as unicycle controls held for a fixed time (the differential-drive setup, Sec. V-B),
+/// encoded as (v / speed, omega) so that both inputs lie in [-1, 1]. Controls beyond the
+/// limits the data was collected with are infeasible.
+struct UnicycleControls {
+  using State = Pose2<double>;
+  using Motion = Twist;
+  UnicycleLimits limits{};
+
+  [[nodiscard]] Pose2<double> pose(const State& q) const { return q; }
+  [[nodiscard]] bool in_range(const State&, const Motion& u) const {
+    return std::abs(u.v) <= limits.speed * (1 + 1e-12) && std::abs(u.omega) <= limits.max_turn_rate * (1 + 1e-12);
+  }
+  [[nodiscard]] Eigen::Vector2d encode(const State&, const Motion& u) const { return {u.v / limits.speed, u.omega}; }
+};
+
+}  // namespace lmp
