@@ -64,7 +64,7 @@ Command door_command() {
       .option("door", "x,y", "centre of the opening", "2.5,2.5")
       .option("plans", "N", "plans, one per seed", "10")
       .option("runs", "R", "executions of each plan", "20")
-      .option("time", "S", "planning time per plan, seconds", "10")
+      .option("time", "S", "planning time per plan, seconds (none with --iterations alone)", "10")
       .option("iterations", "N", "planning iterations per plan (default: none; alone: reproducible plans)")
       .option("threads", "T", "plans made at once", "1")
       .option("seed", "N", "first seed", "0")

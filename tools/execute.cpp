@@ -329,7 +329,7 @@ Command experiment_command() {
       .option("baseline", "MODEL.json", "also plan and run every pair with this geometric baseline (lmp baseline)")
       .option("pairs", "N", "start/goal pairs", "100")
       .option("min-distance", "M", "least distance between start and goal", "3")
-      .option("time", "S", "planning time per pair, seconds", "10")
+      .option("time", "S", "planning time per pair, seconds (none with --iterations alone)", "10")
       .option("iterations", "N", "planning iterations per pair (default: none; alone: reproducible plans)")
       .option("threads", "T", "pairs planned and executed at once", "1")
       .option("seed", "N", "random seed of the pairs and planners", "0")

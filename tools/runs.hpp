@@ -63,11 +63,12 @@ inline nlohmann::json run_json(const sim::PlanRun& run) {
   return {{"success", run.success()}, {"duration", run.duration()}, {"segments", segments}};
 }
 
-/// The planning budget from --time (wall-clock seconds) and --iterations (none by default):
-/// with both, whichever ends first; an iteration budget alone makes runs reproducible.
+/// The planning budget from --time (wall-clock seconds, 10 by default) and --iterations: with
+/// both, whichever ends first; --iterations alone is the only limit, so that runs reproduce.
 inline Budget planning_budget(const Command& c) {
-  Budget b{.max_wall_seconds = c.positive("time")};
+  Budget b;
   if (c.is_set("iterations")) b.max_iterations = std::size_t(c.count("iterations", std::int64_t(1) << 40));
+  if (!c.is_set("iterations") || c.is_set("time")) b.max_wall_seconds = c.positive("time");
   return b;
 }
 

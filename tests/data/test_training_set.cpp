@@ -109,9 +109,11 @@ TEST_CASE("training set: fit() learns a rule from original and mirrored motions,
   };
   lmp::data::FitOptions options;
   options.epochs = 2, options.batch = 16, options.threads = 2, options.learning_rate = 3e-3;
-  // The untrained network: what fit() starts from (He initialisation with the same seed).
+  // The untrained network: what fit() starts from (He initialisation with the same seed, the
+  // regression output at the training mean).
   auto untrained = std::make_unique<lmp::RoverSetup::Net>();
   lmp::nn::initialise(*untrained, options.seed);
+  lmp::data::start_regression_at_mean<lmp::RoverSetup>(*untrained, set, set.split(lmp::data::Split::train));
   const auto [auc0, loss0] = auc_and_loss(*untrained);
   const auto train = [&] {
     auto net = std::make_unique<lmp::RoverSetup::Net>();

@@ -137,7 +137,7 @@ TEST_CASE_TEMPLATE("budgets: iterations, wall time, CPU time, first solution, an
   }
 }
 
-TEST_CASE_TEMPLATE("budgets: a stop requested from another thread ends the run within one iteration, with the best path so far",
+TEST_CASE_TEMPLATE("threads: budgets: a stop requested from another thread ends the run within one iteration, with the best path so far",
                    Case, RrtCase, RrtStarCase, SstCase) {
   // At iteration 400 the planner's progress callback asks another thread to stop it and waits
   // until it has: the run must end before iteration 401.
@@ -157,6 +157,7 @@ TEST_CASE_TEMPLATE("budgets: a stop requested from another thread ends the run w
     }
   };
   const auto plan = Case::run(budget, true);
+  asked = true;  // so that the stopper ends even if the planner never asked (a failing run)
   stopper.join();
   CHECK(plan.stats.iterations == 400);
   REQUIRE(reports.size() == 1);  // the report at 400 is the last: the run ended there

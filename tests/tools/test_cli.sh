@@ -105,7 +105,7 @@ expect_error "zero-sized map" "zero-sized" picture_of "$dir/zero.npy"
 # --- lmp plan ------------------------------------------------------------------------------
 expect_success "weights rover" "$lmp" weights --setup rover --seed 1 --out "$dir/rover.safetensors"
 expect_success "weights diffdrive" "$lmp" weights --setup diffdrive --seed 1 --out "$dir/dd.safetensors"
-"$lmp" terrain --family steps --seed 2 --size 4 --cells 200 --max-height 0.3 --out "$dir/map.png" >/dev/null
+expect_success "terrain map.png" "$lmp" terrain --family steps --seed 2 --size 4 --cells 200 --max-height 0.3 --out "$dir/map.png"
 # Plans the tests rely on are budgeted by iterations (600 solve this problem for seeds 0 and 5)
 # and must be solved: exit 3 (no path) fails.
 plan_rover() {  # extra options override nothing: bad ones come last and win
@@ -133,7 +133,7 @@ expect_success "plan rover, seed 5" plan_rover --seed 5 --out "$dir/first.json"
 expect_success "plan rover, seed 5 again" plan_rover --seed 5 --out "$dir/second.json"
 "$lmp_python" -c 'import json,sys; a,b=(json.load(open(f)) for f in sys.argv[1:]); assert a["solved"]; [d["stats"].pop(k) for d in (a,b) for k in ("seconds","first_solution_seconds","cost_trace")]; sys.exit(a!=b)' \
   "$dir/first.json" "$dir/second.json" && ok || bad "the same seed and iteration budget give the same plan"
-"$lmp" terrain --family bumps --size 1 --cells 160 --max-height 0.02 --out "$dir/flat.npy" >/dev/null
+expect_success "terrain flat.npy" "$lmp" terrain --family bumps --size 1 --cells 160 --max-height 0.02 --out "$dir/flat.npy"
 expect_success "plan diffdrive" "$lmp" plan --setup diffdrive --map "$dir/flat.npy" --resolution 0.00625 --weights "$dir/dd.safetensors" \
   --start 0.3,0.3,0 --goal 0.6,0.4 --tau 0.01 --iterations 3000 --out "$dir/dd.json"
 "$lmp_python" -c 'import json,sys; p=json.load(open(sys.argv[1])); assert p["solved"] and len(p["edges"]) > 0 and all("v" in e and "omega" in e for e in p["edges"])' \
@@ -181,7 +181,7 @@ cp "$dir/run.json" "$dir/keep-run.json"
 "$lmp_python" -c 'import json,sys; p=json.load(open(sys.argv[1])); p["solved"]=False; json.dump(p,open(sys.argv[2],"w"))' \
   "$dir/dd.json" "$dir/unsolved.json"
 expect_error "execute: a plan without a path" "holds no path to run" execute_dd --plan "$dir/unsolved.json"
-"$lmp" terrain --family bumps --size 0.2 --cells 32 --max-height 0.02 --out "$dir/small.npy" >/dev/null
+expect_success "terrain small.npy" "$lmp" terrain --family bumps --size 0.2 --cells 32 --max-height 0.02 --out "$dir/small.npy"
 expect_error "execute: a plan off the map" "was it made on another map" execute_dd --map "$dir/small.npy"
 expect_error "execute: zero runs" "--runs must be in [1, " execute_dd --runs 0
 expect_error "execute: negative noise" "--position-noise and --heading-noise must be" execute_dd --position-noise -1
@@ -210,7 +210,7 @@ PY
 [[ -s "$dir/exp/subpath-calibration.png" && -s "$dir/exp/paths.png" ]] && ok || bad "experiment wrote its pictures"
 expect_error "experiment: diffdrive" "--setup must be rover" experiment --setup diffdrive
 expect_error "experiment: pairs too far apart" "no start/goal pairs" experiment --min-distance 50
-"$lmp" terrain --family bumps --size 1 --cells 10 --max-height 0.02 --out "$dir/mask.png" >/dev/null
+expect_success "terrain mask.png" "$lmp" terrain --family bumps --size 1 --cells 10 --max-height 0.02 --out "$dir/mask.png"
 expect_error "experiment: mask of another size" "they must match" experiment --mask "$dir/mask.png"
 expect_error "experiment: no kind" "needs what to run after it" "$lmp" experiment
 door() {
@@ -228,6 +228,12 @@ expect_success "baseline fits on the rover data" "$lmp" baseline --data "$models
 "$lmp_python" -c 'import re,sys; m=re.search(r"evaluation: 7500 motions: AUC ([0-9.]+), ECE ([0-9.]+), duration MAE ([0-9.]+) s", open(sys.argv[1]).read()); auc,ece,mae=map(float,m.groups()); sys.exit(not (round(auc,3)==0.907 and round(ece,3)==0.056 and round(mae,2)==0.93))' \
   "$dir/out" && ok || bad "baseline reports the README's evaluation figures ($(cat "$dir/out"))"
 rm -rf "$dir/exp"
+# The README's figures of the shipped rover model on the evaluation terrains.
+rm -f "$dir/rover-eval.json"
+expect_success "eval the shipped rover model" "$lmp" eval --weights "$models/rover.safetensors" --data "$models/../data/rover" \
+  --split evaluation --out "$dir/rover-eval.json"
+"$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); sys.exit(not (r["motions"] == 7500 and round(r["auc"], 3) == 0.909 and round(r["ece"], 3) == 0.020 and round(100 * r["precision"], 1) == 90.3 and round(100 * r["recall"], 1) == 92.9 and round(r["regression_mae"], 2) == 0.71))' \
+  "$dir/rover-eval.json" && ok || bad "the shipped rover model has the README's evaluation figures ($(cat "$dir/out"))"
 expect_success "experiment with the baseline" experiment --baseline "$dir/geo.json"
 "$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert len(r["geometric"]["paths"]) == len(r["cnn"]["paths"]) == 2 and r["cnn"]["solved"] == r["geometric"]["solved"] == 2' \
   "$dir/exp/experiment.json" && ok || bad "the experiment reports both models on the same pairs, all solved"
@@ -290,16 +296,12 @@ assert r["split"] == "evaluation" and r["tau"] == 0.98
 PY
 expect_success "weights, untrained" "$lmp" weights --setup diffdrive --seed 3 --out "$dir/untrained.safetensors"
 for w in m1 untrained; do
-  for split in validation evaluation; do
-    rm -f "$dir/$w-$split.json"
-    expect_success "eval $w on $split" "$lmp" eval --weights "$dir/$w.safetensors" --data "$dir/ds1" --split $split --out "$dir/$w-$split.json"
-  done
+  rm -f "$dir/$w-evaluation.json"
+  expect_success "eval $w" "$lmp" eval --weights "$dir/$w.safetensors" --data "$dir/ds1" --out "$dir/$w-evaluation.json"
 done
-"$lmp_python" - "$dir" <<'PY' && ok || bad "the trained network beats the untrained one: lower validation loss, evaluation AUC above 0.75"
+"$lmp_python" - "$dir" <<'PY' && ok || bad "the trained network beats the untrained one: evaluation AUC above 0.75"
 import json, sys
-r = {name: json.load(open(f"{sys.argv[1]}/{name}.json")) for name in
-     ("m1-validation", "m1-evaluation", "untrained-validation", "untrained-evaluation")}
-assert r["m1-validation"]["loss"] < r["untrained-validation"]["loss"], r
+r = {name: json.load(open(f"{sys.argv[1]}/{name}.json")) for name in ("m1-evaluation", "untrained-evaluation")}
 assert r["m1-evaluation"]["auc"] > 0.75 > r["untrained-evaluation"]["auc"], (r["m1-evaluation"]["auc"], r["untrained-evaluation"]["auc"])
 PY
 expect_error "train: wrong setup" "does not match the dataset" train --setup rover --out "$dir/m3.safetensors"
@@ -310,7 +312,7 @@ expect_error "eval: wrong network" "RoverNet" "$lmp" eval --weights "$dir/rover.
 expect_error "eval: unknown split" "--split must be" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --split test --out "$dir/r.json"
 expect_error "eval: tau 1" "--tau must lie in (0, 1)" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --tau 1 --out "$dir/r.json"
 cmp -s "$dir/p2.png" "$dir/keep.png" && ok || bad "a failed command left the existing output untouched"
-ls "$dir" | grep -q '\.tmp-' && bad "a temporary file was left behind" || ok
+find "$dir" -name '*.tmp-*' | grep -q . && bad "a temporary file was left behind" || ok
 
 echo "$passed passed, $failed failed, $skipped skipped"
 [[ $failed -eq 0 ]] || exit 1

@@ -56,7 +56,8 @@ struct Budget {
   /// A stop requested from any thread (std::stop_source::request_stop) ends the run before its
   /// next iteration; the plan holds the best path found so far.
   std::stop_token stop{};
-  /// Called on the planning thread every `progress_every` iterations and once when the run ends.
+  /// Called on the planning thread every `progress_every` iterations and when the run ends
+  /// (once per state: a run that ends on a multiple of `progress_every` reports it once).
   std::function<void(const PlanningProgress&)> on_progress{};
   std::size_t progress_every = 1000;
   const PlanningClock* clock = nullptr;  ///< nullptr: SystemClock

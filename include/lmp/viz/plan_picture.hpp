@@ -45,7 +45,11 @@ class MapCanvas {
   /// tree tints the terrain instead of hiding it (and what is drawn over it).
   void haze(std::span<const TreeEdge<Eigen::Vector2d>> segments, double max_opacity) {
     const std::size_t pixels = std::size_t(image_.width) * std::size_t(image_.height);
-    std::vector<std::array<double, 4>> sum(pixels, {0, 0, 0, 0});  // rgb and count
+    struct Cover {
+      std::array<float, 3> rgb{};  ///< sum of the colours over the pixel
+      std::uint32_t count = 0;
+    };
+    std::vector<Cover> sum(pixels);
     for (const auto& [from, to, p] : segments) {
       const auto rgb = probability_colour(p);
       const Eigen::Vector2d a = pixel(from), b = pixel(to);
@@ -55,16 +59,17 @@ class MapCanvas {
         const int x = int(std::floor(q.x())), y = int(std::floor(q.y()));
         if (x < 0 || y < 0 || x >= image_.width || y >= image_.height) continue;
         auto& cell = sum[std::size_t(y) * std::size_t(image_.width) + std::size_t(x)];
-        for (std::size_t c = 0; c < 3; ++c) cell[c] += rgb[c];
-        cell[3] += 1;
+        for (std::size_t c = 0; c < 3; ++c) cell.rgb[c] += float(rgb[c]);
+        ++cell.count;
       }
     }
     for (std::size_t i = 0; i < pixels; ++i) {
-      if (sum[i][3] == 0) continue;
-      const double opacity = max_opacity * (1 - std::exp(-sum[i][3] / 3));
+      if (sum[i].count == 0) continue;
+      const double n = sum[i].count;
+      const double opacity = max_opacity * (1 - std::exp(-n / 3));
       for (std::size_t c = 0; c < 3; ++c) {
         auto& v = image_.samples[3 * i + c];
-        v = std::uint16_t(std::clamp((1 - opacity) * v + opacity * 255 * sum[i][c] / sum[i][3], 0.0, 255.0));
+        v = std::uint16_t(std::clamp((1 - opacity) * v + opacity * 255 * double(sum[i].rgb[c]) / n, 0.0, 255.0));
       }
     }
   }
