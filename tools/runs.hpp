@@ -53,7 +53,7 @@ inline nlohmann::json run_json(const sim::PlanRun& run) {
   nlohmann::json segments = nlohmann::json::array();
   for (const auto& s : run.segments) {
     segments.push_back({{"success", s.success},
-                        {"failure", data::failure_names[std::size_t(s.failure)]},
+                        {"failure", sim::failure_names[std::size_t(s.failure)]},
                         {"duration", s.duration},
                         {"end", {s.end.x, s.end.y, s.end.theta}}});
   }

@@ -48,7 +48,7 @@ TEST_CASE("rover: a 3 cm step is climbed, a 15 cm step (above the wheel radius) 
     lmp::sim::RoverSimulator sim(map);
     const auto o = motion(sim, {2.25, 2.5, 0}, 0.5, 0);  // the front wheels start 0.1 m before the step
     CHECK(o.success == (step < 0.1));
-    if (!o.success) CHECK((o.failure == lmp::data::Failure::stuck || o.failure == lmp::data::Failure::timeout));
+    if (!o.success) CHECK((o.failure == lmp::sim::Failure::stuck || o.failure == lmp::sim::Failure::timeout));
   }
 }
 

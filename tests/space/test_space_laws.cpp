@@ -33,7 +33,7 @@ static_assert(lmp::ConfigurationSpace<lmp::R2Space<double>>);
 static_assert(lmp::ConfigurationSpace<lmp::R2Space<float>>);
 static_assert(lmp::ConfigurationSpace<lmp::Se2Space<double>>);
 static_assert(!lmp::ConfigurationSpace<MissingDistance>);
-static_assert(!lmp::ConfigurationSpace<WrongEmbeddingSize>);
+static_assert(lmp::ConfigurationSpace<WrongEmbeddingSize> && !lmp::EmbeddedSpace<WrongEmbeddingSize>);
 
 template <class Space>
 Space make_space();
