@@ -18,12 +18,9 @@ struct MissingDistance {
   using Scalar = double;
   using State = Eigen::Vector2d;
   static constexpr int dimension = 2;
-  static constexpr int embedding_dimension = 2;
-  State interpolate(const State& a, const State&, double) const { return a; }
   State steer(const State& a, const State&, double) const { return a; }
   State sample(lmp::Rng&) const { return {}; }
   bool contains(const State&) const { return true; }
-  Eigen::Vector2d embed(const State& a) const { return a; }
 };
 struct WrongEmbeddingSize : lmp::R2Space<double> {
   Eigen::Vector3d embed(const State&) const { return {}; }
