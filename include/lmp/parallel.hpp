@@ -45,8 +45,8 @@ void parallel_for(std::size_t n, int threads, MakeState make_state, Job job, OnD
     }
   };
   std::vector<std::thread> pool;
-  const std::size_t count = std::max<std::size_t>(1, std::min(std::size_t(std::max(threads, 1)), n));
-  for (std::size_t k = 1; k < count; ++k) pool.emplace_back(worker);
+  const std::size_t helpers = std::min<std::size_t>(std::max(threads, 1), std::max<std::size_t>(n, 1)) - 1;
+  for (std::size_t k = 0; k < helpers; ++k) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);

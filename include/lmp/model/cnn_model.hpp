@@ -15,7 +15,6 @@
 #include <lmp/model/encodings.hpp>
 #include <lmp/nn/local_motion_net.hpp>
 #include <lmp/space/se2.hpp>
-#include <lmp/space/unicycle.hpp>
 #include <lmp/terrain/heightmap.hpp>
 #include <lmp/terrain/patch.hpp>
 

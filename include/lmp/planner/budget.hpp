@@ -101,7 +101,7 @@ class BudgetTracker {
 
   /// The last progress report, when the run has ended (unless this state was just reported).
   void finish(const PlanningProgress& now) {
-    if (budget_.on_progress && (reported_ != now.iterations || now.iterations == 0)) report(now);
+    if (budget_.on_progress && reported_ != now.iterations) report(now);
   }
 
  private:
@@ -117,7 +117,7 @@ class BudgetTracker {
   double wall_start_;
   double cpu_start_;
   double next_cpu_check_;  ///< wall-clock seconds before which the CPU budget cannot end
-  std::size_t reported_ = 0;  ///< the iteration of the last progress report
+  std::size_t reported_ = std::numeric_limits<std::size_t>::max();  ///< the iteration last reported
 };
 }  // namespace detail
 

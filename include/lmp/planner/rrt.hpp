@@ -60,7 +60,7 @@ class Rrt {
     tree.clear();
     Plan<State> plan;
     PlannerStats& stats = plan.stats;
-    detail::BudgetTracker clock(params_.budget);
+    detail::BudgetTracker tracker(params_.budget);
     const auto add = [&](const State& q, std::size_t parent, MotionEstimate e, double edge_cost, double cost) {
       tree.push_back({q, parent, e, edge_cost, cost, std::nullopt});
       nearest.add(q);
@@ -73,7 +73,7 @@ class Rrt {
       return PlanningProgress{.iterations = stats.iterations, .tree_size = tree.size(),
                               .best_cost = reached ? tree[*reached].cost : std::numeric_limits<double>::infinity()};
     };
-    while (!clock.exhausted(progress())) {
+    while (!tracker.exhausted(progress())) {
       ++stats.iterations;
       const State sample = detail::sample_with_goal_bias(space_, goal, params_.goal_bias, rng);
       const std::size_t from = nearest.nearest(sample);
@@ -95,13 +95,13 @@ class Rrt {
       const std::size_t added = add(to, from, e, edge_cost, tree[from].cost + edge_cost);
       if (!reached && reaches(space_, goal, to)) {
         reached = added;
-        stats.first_solution_seconds = clock.wall_seconds();
+        stats.first_solution_seconds = tracker.wall_seconds();
         stats.cost_trace.push_back({stats.iterations, stats.first_solution_seconds, tree[added].cost});
       }
     }
     stats.tree_size = tree.size();
-    stats.seconds = clock.wall_seconds();
-    clock.finish(progress());
+    stats.seconds = tracker.wall_seconds();
+    tracker.finish(progress());
     if (reached) detail::extract_path(tree, *reached, plan);
     return plan;
   }

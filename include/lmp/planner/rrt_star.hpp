@@ -65,13 +65,13 @@ class RrtStar {
     tree_.clear();
     Plan<State> plan;
     PlannerStats& stats = plan.stats;
-    detail::BudgetTracker clock(params_.budget);
+    detail::BudgetTracker tracker(params_.budget);
     add(nearest, start, {0, {1, 0}, 0});
     std::vector<std::size_t> goal_nodes;
     if (reaches(space_, goal, start)) goal_nodes.push_back(0);
     double best = goal_nodes.empty() ? std::numeric_limits<double>::infinity() : 0.0;
     const auto progress = [&] { return PlanningProgress{.iterations = stats.iterations, .tree_size = tree_.size(), .best_cost = best}; };
-    while (!clock.exhausted(progress())) {
+    while (!tracker.exhausted(progress())) {
       ++stats.iterations;
       const State sample = detail::sample_with_goal_bias(space_, goal, params_.goal_bias, rng);
       const std::size_t closest = nearest.nearest(sample);
@@ -84,19 +84,19 @@ class RrtStar {
       rewire(added, stats);
       if (reaches(space_, goal, q)) {
         goal_nodes.push_back(added);
-        if (std::isnan(stats.first_solution_seconds)) stats.first_solution_seconds = clock.wall_seconds();
+        if (std::isnan(stats.first_solution_seconds)) stats.first_solution_seconds = tracker.wall_seconds();
       }
       // Rewiring may have made any goal node cheaper, not only the new one.
       double now_best = best;
       for (const std::size_t g : goal_nodes) now_best = std::min(now_best, tree_[g].cost);
       if (now_best < best) {
         best = now_best;
-        stats.cost_trace.push_back({stats.iterations, clock.wall_seconds(), best});
+        stats.cost_trace.push_back({stats.iterations, tracker.wall_seconds(), best});
       }
     }
     stats.tree_size = tree_.size();
-    stats.seconds = clock.wall_seconds();
-    clock.finish(progress());
+    stats.seconds = tracker.wall_seconds();
+    tracker.finish(progress());
     if (!goal_nodes.empty()) {
       const auto cheapest = std::min_element(goal_nodes.begin(), goal_nodes.end(),
                                              [&](std::size_t a, std::size_t b) { return tree_[a].cost < tree_[b].cost; });

@@ -80,24 +80,24 @@ class Sst {
     witness_rep_.clear();
     ControlPlan<State, Control> best;
     PlannerStats stats;
-    detail::BudgetTracker clock(params_.budget);
+    detail::BudgetTracker tracker(params_.budget);
 
     add_node(active, {.state = start, .parent = 0});
     witnesses.add(start);
     witness_rep_.push_back(0);
     const auto improve = [&](std::size_t node) {
       if (!reaches(space, goal, node_at(node).state) || !(node_at(node).cost < best.cost)) return;
-      if (!best.solved) stats.first_solution_seconds = clock.wall_seconds();
+      if (!best.solved) stats.first_solution_seconds = tracker.wall_seconds();
       best.states.clear(), best.estimates.clear(), best.edge_costs.clear(), best.controls.clear();
       detail::extract_path(tree_, node, best);
-      stats.cost_trace.push_back({stats.iterations, clock.wall_seconds(), best.cost});
+      stats.cost_trace.push_back({stats.iterations, tracker.wall_seconds(), best.cost});
     };
     improve(0);
 
     const auto progress = [&] {
       return PlanningProgress{.iterations = stats.iterations, .tree_size = tree_.size() - free_.size(), .best_cost = best.cost};
     };
-    while (!clock.exhausted(progress())) {
+    while (!tracker.exhausted(progress())) {
       ++stats.iterations;
       const State sample = detail::sample_with_goal_bias(space, goal, params_.goal_bias, rng);
       const std::size_t from = select(active, sample);
@@ -107,8 +107,8 @@ class Sst {
       if (added) improve(*added);
     }
     stats.tree_size = tree_.size() - free_.size();
-    stats.seconds = clock.wall_seconds();
-    clock.finish(progress());
+    stats.seconds = tracker.wall_seconds();
+    tracker.finish(progress());
     best.stats = stats;
     return best;
   }
