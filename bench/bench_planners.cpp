@@ -23,7 +23,8 @@
 #include <new>
 
 #include <lmp/cost/edge_costs.hpp>
-#include <lmp/model/setups.hpp>
+#include <lmp/robots/diffdrive.hpp>
+#include <lmp/robots/rover.hpp>
 #include <lmp/nn/initialise.hpp>
 #include <lmp/planner/rrt.hpp>
 #include <lmp/planner/rrt_star.hpp>

@@ -12,7 +12,8 @@
 
 #include <lmp/cost/edge_costs.hpp>
 #include <lmp/planner/plan_json.hpp>
-#include <lmp/model/setups.hpp>
+#include <lmp/robots/diffdrive.hpp>
+#include <lmp/robots/rover.hpp>
 #include <lmp/nn/weights.hpp>
 #include <lmp/planner/sst.hpp>
 #include <lmp/sim/diffdrive.hpp>

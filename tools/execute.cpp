@@ -16,7 +16,8 @@
 #include <lmp/model/geometric_json.hpp>
 #include <lmp/planner/plan_json.hpp>
 #include <lmp/model/geometric_model.hpp>
-#include <lmp/model/setups.hpp>
+#include <lmp/robots/diffdrive.hpp>
+#include <lmp/robots/rover.hpp>
 #include <lmp/nn/weights.hpp>
 #include <lmp/planner/rrt_star.hpp>
 #include <lmp/random.hpp>

@@ -82,7 +82,7 @@ int train_with(const Command& c, const data::Dataset& d) {
                                           {"best_epoch", std::to_string(best->epoch)},
                                           {"validation_loss", fixed(best->validation_loss, 6)},
                                           {"validation_auc", fixed(best->validation_auc, 6)},
-                                          {"regression_weight", fixed(o.regression_weight.value_or(Setup::regression_weight), 6)},
+                                          {"regression_weight", fixed(o.regression_weight.value_or(training_defaults<Setup>().regression_weight), 6)},
                                           {"mirrored_training_motions", Setup::mirror_symmetric ? "yes" : "no"},
                                           {"seed", std::to_string(o.seed)},
                                           {"threads", std::to_string(o.threads)},

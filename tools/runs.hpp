@@ -13,7 +13,8 @@
 #include <vector>
 
 #include <lmp/eval/metrics.hpp>
-#include <lmp/model/setups.hpp>
+#include <lmp/robots/diffdrive.hpp>
+#include <lmp/robots/rover.hpp>
 #include <lmp/parallel.hpp>
 #include <lmp/planner/budget.hpp>
 #include <lmp/random.hpp>

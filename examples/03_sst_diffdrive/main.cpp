@@ -10,7 +10,7 @@
 //
 //   lmp_example_sst_diffdrive [SECONDS [WEIGHTS.safetensors [ITERATIONS]]]
 #include <lmp/cost/edge_costs.hpp>
-#include <lmp/model/setups.hpp>
+#include <lmp/robots/diffdrive.hpp>
 #include <lmp/nn/initialise.hpp>
 #include <lmp/nn/weights.hpp>
 #include <lmp/planner/sst.hpp>

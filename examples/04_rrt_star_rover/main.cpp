@@ -10,7 +10,7 @@
 //
 //   lmp_example_rrt_star_rover [SECONDS [WEIGHTS.safetensors [ITERATIONS]]]
 #include <lmp/cost/edge_costs.hpp>
-#include <lmp/model/setups.hpp>
+#include <lmp/robots/rover.hpp>
 #include <lmp/nn/initialise.hpp>
 #include <lmp/nn/weights.hpp>
 #include <lmp/planner/rrt_star.hpp>

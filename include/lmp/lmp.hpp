@@ -3,10 +3,12 @@
 #pragma once
 
 // The whole public library, for users and tests (never included from inside lmp). Not here:
-// sim/rover.hpp, which needs MuJoCo (include it where MuJoCo is found), and detail/.
+// sim/rover.hpp and robots/rover_collection.hpp, which need MuJoCo (include them where MuJoCo
+// is found), and detail/.
 #include <lmp/concepts.hpp>
 #include <lmp/config.hpp>
 #include <lmp/cost/edge_costs.hpp>
+#include <lmp/data/collect.hpp>
 #include <lmp/data/dataset.hpp>
 #include <lmp/data/training_set.hpp>
 #include <lmp/error.hpp>
@@ -19,7 +21,7 @@
 #include <lmp/model/encodings.hpp>
 #include <lmp/model/geometric_json.hpp>
 #include <lmp/model/geometric_model.hpp>
-#include <lmp/model/setups.hpp>
+#include <lmp/model/setup.hpp>
 #include <lmp/nearest/concepts.hpp>
 #include <lmp/nearest/kd_tree.hpp>
 #include <lmp/nearest/linear.hpp>
@@ -47,6 +49,9 @@
 #include <lmp/planner/rrt_star.hpp>
 #include <lmp/planner/sst.hpp>
 #include <lmp/random.hpp>
+#include <lmp/robots/diffdrive.hpp>
+#include <lmp/robots/diffdrive_collection.hpp>
+#include <lmp/robots/rover.hpp>
 #include <lmp/sim/diffdrive.hpp>
 #include <lmp/sim/execution.hpp>
 #include <lmp/sim/failure.hpp>

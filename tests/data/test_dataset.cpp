@@ -11,7 +11,8 @@
 
 namespace {
 lmp::data::Manifest small_manifest() {
-  lmp::data::Manifest m{.setup = "diffdrive", .seed = 3, .motions = 5, .motions_per_chunk = 2};
+  lmp::data::Manifest m;
+  m.setup = "diffdrive", m.failure_reasons = {"none", "contact"}, m.seed = 3, m.motions = 5, m.motions_per_chunk = 2;
   const auto splits = lmp::data::split_terrains(3);
   for (std::size_t t = 0; t < 3; ++t) {
     lmp::data::TerrainRef ref{.generator = "obstacles", .split = splits[t]};
@@ -50,16 +51,16 @@ TEST_CASE("dataset: manifest and chunks round-trip; chunks cycle through terrain
   const auto back = dir.read_manifest();
   CHECK(lmp::data::manifest_json(back) == lmp::data::manifest_json(m));
   CHECK(back.terrains[2].make().heights().isApprox(lmp::generate_terrain(m.terrains[2].family).heights()));
-  std::vector<lmp::data::MotionRecord> chunk{{0, 1.5, 2.25, -0.5, {0.08, 0.25}, true, 0.08, lmp::data::Failure::none},
-                                             {0, 1.0, 1.0, 3.0, {-0.08, -0.5}, false, 0.02, lmp::data::Failure::contact}};
+  std::vector<lmp::data::MotionRecord> chunk{{0, 1.5, 2.25, -0.5, {0.08, 0.25}, true, 0.08, 0},
+                                             {0, 1.0, 1.0, 3.0, {-0.08, -0.5}, false, 0.02, 1}};
   for (std::size_t c = 0; c < 3; ++c) {
     if (c == 2) chunk.resize(1);
     for (auto& r : chunk) r.terrain = std::uint32_t(m.chunk_terrain(c));
-    dir.write_chunk(c, chunk);
+    dir.write_chunk(m, c, chunk);
   }
   const auto d = lmp::data::read_dataset(tmp.path() / "d");
   REQUIRE(d.motions.size() == 5);
-  CHECK(d.motions[1].failure == lmp::data::Failure::contact);
+  CHECK(d.motions[1].failure == 1);
   CHECK(d.motions[1].motion[0] == doctest::Approx(-0.08));
   CHECK(d.motions[3].terrain == 1);
   // A different dataset cannot be written into the same directory.
@@ -69,6 +70,24 @@ TEST_CASE("dataset: manifest and chunks round-trip; chunks cycle through terrain
   std::filesystem::remove(dir.chunk_path(1));
   CHECK_THROWS_WITH_AS((void)lmp::data::read_dataset(tmp.path() / "d"), doctest::Contains("chunk 1 of 3 is missing"),
                        lmp::Error);
+}
+
+TEST_CASE("dataset: a robot's motions of any size, its own failure reasons and meanings round-trip") {
+  lmp::test::TempDir tmp;
+  lmp::data::Manifest m{.setup = "hopper", .motion_values = 3, .motion_meaning = "dx, dy, jump height (m)",
+                        .regression_meaning = "energy (J)", .failure_reasons = {"none", "fell", "slipped"}, .seed = 2,
+                        .motions = 2, .motions_per_chunk = 2};
+  m.terrains = small_manifest().terrains;
+  const lmp::data::DatasetDirectory dir(tmp.path());
+  dir.create_or_check(m);
+  CHECK(lmp::data::manifest_json(dir.read_manifest())["columns"] ==
+        nlohmann::json{"terrain", "x", "y", "theta", "motion0", "motion1", "motion2", "success", "regression", "failure"});
+  dir.write_chunk(m, 0, {{0, 1, 2, 0.5, {0.1, -0.2, 0.3}, false, 1.5, 2}, {1, 2, 1, -0.5, {0.2, 0.1, 0}, true, 0.5, 0}});
+  const auto d = lmp::data::read_dataset(tmp.path());
+  CHECK(lmp::data::manifest_json(d.manifest) == lmp::data::manifest_json(m));
+  REQUIRE(d.motions.size() == 2);
+  CHECK(d.motions[0].motion == std::vector<double>{0.1f, -0.2f, 0.3f});  // stored as float32
+  CHECK(d.manifest.failure_reasons[std::size_t(d.motions[0].failure)] == "slipped");
 }
 
 TEST_CASE("dataset: malformed manifests and chunks are rejected with a message naming the field") {
@@ -84,8 +103,12 @@ TEST_CASE("dataset: malformed manifests and chunks are rejected with a message n
   rejects(j, "not an lmp motion dataset");
   j = good, j["version"] = 2;
   rejects(j, "unsupported version");
-  j = good, j["setup"] = "tank";
-  rejects(j, "\"setup\" must be");
+  j = good, j["setup"] = "";
+  rejects(j, "\"setup\" must name the robot");
+  j = good, j["failure_reasons"] = {"contact"};
+  rejects(j, "the first \"none\"");
+  j = good, j.erase("regression");
+  rejects(j, "missing \"regression\"");
   j = good, j.erase("seed");
   rejects(j, "missing \"seed\"");
   j = good, j["motions"] = "many";
@@ -127,6 +150,13 @@ TEST_CASE("dataset: malformed manifests and chunks are rejected with a message n
   CHECK_THROWS_WITH_AS((void)dir.read_chunk(m, 0), doctest::Contains("column y: not finite"), lmp::Error);
   write_row({0, 1, 1, 0, 0.08f, 0, 0.5f, 0.08f, 0});
   CHECK_THROWS_WITH_AS((void)dir.read_chunk(m, 0), doctest::Contains("column success: must be 0 or 1"), lmp::Error);
+  write_row({0, 1, 1, 0, 0.08f, 0, 0, 0.08f, 2});  // the manifest knows none and contact only
+  CHECK_THROWS_WITH_AS((void)dir.read_chunk(m, 0), doctest::Contains("column failure: no such reason"), lmp::Error);
+  // Records that do not fit the manifest are not written.
+  CHECK_THROWS_WITH_AS(dir.write_chunk(m, 0, {{0, 1, 1, 0, {0.08}, true, 0.08, 0}}), doctest::Contains("1 motion values"),
+                       lmp::Error);
+  CHECK_THROWS_WITH_AS(dir.write_chunk(m, 0, {{0, 1, 1, 0, {0.08, 0}, false, 0.08, 5}}), doctest::Contains("failure 5"),
+                       lmp::Error);
   write_row({0, 1, 1, 0, 0.08f, 0, 1, 0.08f, 9});
   CHECK_THROWS_WITH_AS((void)dir.read_chunk(m, 0), doctest::Contains("column failure: no such reason"), lmp::Error);
   const std::size_t shape[] = {1, 9};

@@ -6,17 +6,20 @@
 #include <memory>
 
 #include <lmp/data/training_set.hpp>
+#include <lmp/robots/diffdrive.hpp>
+#include <lmp/robots/rover.hpp>
 
 #include "fixtures/patch_oracle.hpp"
 
 TEST_CASE("training set: patches cut at the records' poses; a mirrored copy flips the patch and the target") {
   lmp::data::Dataset d;
-  d.manifest = {.setup = "rover", .seed = 1, .motions = 2, .motions_per_chunk = 2};
+  d.manifest = lmp::data::Manifest::of<lmp::RoverSetup>();
+  d.manifest.motions = d.manifest.motions_per_chunk = 2;
   lmp::data::TerrainRef ref{.generator = "family", .split = lmp::data::Split::train};
   ref.family = {.family = lmp::TerrainFamily::bumps, .size = 5, .cells = 250, .max_height = 0.4, .seed = 7};
   d.manifest.terrains = {ref};
-  d.motions = {{0, 2.0, 2.5, 0.7, {0.3, 0.2}, true, 3.5, lmp::data::Failure::none},
-               {0, 3.1, 1.9, -2.0, {0.1, -0.4}, false, 0.0, lmp::data::Failure::stuck}};
+  d.motions = {{0, 2.0, 2.5, 0.7, {0.3, 0.2}, true, 3.5, 0},
+               {0, 3.1, 1.9, -2.0, {0.1, -0.4}, false, 0.0, 2}};
   const lmp::data::TrainingSet<lmp::RoverSetup> set(d);
   const std::vector<std::size_t> ids{0, 1};
   const auto mirrored = set.mirrored(ids);
@@ -55,12 +58,13 @@ TEST_CASE("training set: patches cut at the records' poses; a mirrored copy flip
 
 TEST_CASE("training set: diffdrive patches are raw heights at 0.625 cm around the record's pose") {
   lmp::data::Dataset d;
-  d.manifest = {.setup = "diffdrive", .seed = 1, .motions = 2, .motions_per_chunk = 2};
+  d.manifest = lmp::data::Manifest::of<lmp::DiffDriveSetup>();
+  d.manifest.motions = d.manifest.motions_per_chunk = 2;
   lmp::data::TerrainRef ref{.generator = "family", .split = lmp::data::Split::train};
   ref.family = {.family = lmp::TerrainFamily::bumps, .size = 2, .cells = 200, .max_height = 0.1, .seed = 4};
   d.manifest.terrains = {ref};
-  d.motions = {{0, 0.7, 1.1, 2.5, {0.08, 0.3}, true, 0.08, lmp::data::Failure::none},
-               {0, 1.4, 0.6, -0.4, {-0.08, -0.9}, false, 0.02, lmp::data::Failure::contact}};
+  d.motions = {{0, 0.7, 1.1, 2.5, {0.08, 0.3}, true, 0.08, 0},
+               {0, 1.4, 0.6, -0.4, {-0.08, -0.9}, false, 0.02, 1}};
   const lmp::data::TrainingSet<lmp::DiffDriveSetup> set(d);
   std::vector<float> patches;
   std::vector<lmp::nn::TrainingSample<lmp::DiffDriveSetup::Net>> samples;
@@ -85,7 +89,8 @@ TEST_CASE("training set: fit() learns a rule from original and mirrored motions,
   // keeps: a motion succeeds when its target lies less than 0.3 m ahead.
   lmp::data::Dataset d;
   constexpr int motions = 240;
-  d.manifest = {.setup = "rover", .seed = 1, .motions = motions, .motions_per_chunk = motions};
+  d.manifest = lmp::data::Manifest::of<lmp::RoverSetup>();
+  d.manifest.motions = d.manifest.motions_per_chunk = motions;
   for (const auto split : {lmp::data::Split::train, lmp::data::Split::validation}) {
     lmp::data::TerrainRef ref{.generator = "family", .split = split};
     ref.family = {.family = lmp::TerrainFamily::steps, .size = 4, .cells = 200, .max_height = 0.2, .seed = 3 + std::uint64_t(split)};
@@ -97,7 +102,7 @@ TEST_CASE("training set: fit() learns a rule from original and mirrored motions,
     const bool success = forward < 0.3;
     d.motions.push_back({std::uint32_t(i % 3 == 0), lmp::uniform(rng, 1, 3), lmp::uniform(rng, 1, 3), lmp::uniform(rng, -3, 3),
                          {forward, left}, success, success ? 10 * forward : 0.0,
-                         success ? lmp::data::Failure::none : lmp::data::Failure::stuck});
+                         success ? 0 : 2});
   }
   const lmp::data::TrainingSet<lmp::RoverSetup> set(d);
   const auto validation = set.split(lmp::data::Split::validation);

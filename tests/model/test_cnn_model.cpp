@@ -10,7 +10,8 @@
 #include <thread>
 #include <vector>
 
-#include <lmp/model/setups.hpp>
+#include <lmp/robots/diffdrive.hpp>
+#include <lmp/robots/rover.hpp>
 #include <lmp/nn/initialise.hpp>
 #include <lmp/terrain/terrain_families.hpp>
 

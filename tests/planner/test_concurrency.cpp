@@ -10,7 +10,8 @@
 #include <vector>
 
 #include <lmp/cost/edge_costs.hpp>
-#include <lmp/model/setups.hpp>
+#include <lmp/robots/diffdrive.hpp>
+#include <lmp/robots/rover.hpp>
 #include <lmp/nn/initialise.hpp>
 #include <lmp/planner/rrt_star.hpp>
 #include <lmp/planner/sst.hpp>

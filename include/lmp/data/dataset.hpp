@@ -18,16 +18,12 @@
 #include <lmp/detail/json.hpp>
 #include <lmp/error.hpp>
 #include <lmp/io/npy.hpp>
-#include <lmp/sim/failure.hpp>
+#include <lmp/model/setup.hpp>
 #include <lmp/terrain/heightmap.hpp>
 #include <lmp/terrain/obstacle_maps.hpp>
 #include <lmp/terrain/terrain_families.hpp>
 
 namespace lmp::data {
-
-/// Why a motion failed: the simulators' reasons, stored by number.
-using sim::Failure;
-using sim::failure_names;
 
 /// Which part of the data a terrain belongs to: datasets are split by terrain (Sec. V).
 enum class Split : int { train = 0, validation = 1, evaluation = 2 };
@@ -46,24 +42,35 @@ struct TerrainRef {
   }
 };
 
-/// One labelled local motion. `motion` is (v, omega) for the differential drive and the target
-/// (x forward, y left) in the robot frame for the rover; `regression` is the distance travelled
-/// (diffdrive) or the duration of a successful motion (rover, NaN-free: 0 on failure).
+/// One labelled local motion from the pose (x, y, theta) on a terrain. What `motion` holds and
+/// `regression` means is the setup's (RobotSetup::motion_meaning, regression_meaning): the
+/// rover's target (x forward, y left) and duration, the diffdrive's control (v, omega) and
+/// distance. `failure` numbers the manifest's failure_reasons (0: none).
 struct MotionRecord {
   std::uint32_t terrain = 0;
   double x = 0, y = 0, theta = 0;
-  std::array<double, 2> motion{};
+  std::vector<double> motion{};
   bool success = false;
-  double regression = 0;
-  Failure failure = Failure::none;
+  double regression = 0;  ///< finite: 0 where the setup has none (a failed rover motion)
+  int failure = 0;
 };
 
-inline constexpr std::array<const char*, 9> columns{"terrain", "x", "y", "theta", "motion0",
-                                                    "motion1", "success", "regression", "failure"};
+/// The columns of a dataset's chunks for motions of `motion_values` numbers:
+/// terrain, x, y, theta, motion0 .. motion{k-1}, success, regression, failure.
+inline std::vector<std::string> columns(std::size_t motion_values) {
+  std::vector<std::string> c{"terrain", "x", "y", "theta"};
+  for (std::size_t k = 0; k < motion_values; ++k) c.push_back("motion" + std::to_string(k));
+  for (const char* name : {"success", "regression", "failure"}) c.emplace_back(name);
+  return c;
+}
 
 /// What a dataset directory's dataset.json holds.
 struct Manifest {
-  std::string setup;  ///< "diffdrive" or "rover"
+  std::string setup;  ///< the robot's name (RobotSetup::name)
+  std::size_t motion_values = 2;  ///< numbers per recorded motion
+  std::string motion_meaning;     ///< what they are, for readers of the files
+  std::string regression_meaning;
+  std::vector<std::string> failure_reasons{"none"};
   std::uint64_t seed = 0;
   std::size_t motions = 0;            ///< in the whole dataset
   std::size_t motions_per_chunk = 1000;
@@ -81,6 +88,16 @@ struct Manifest {
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
     return z ^ (z >> 31);
+  }
+
+  /// A manifest for setup S's motions, without seed, sizes or terrains.
+  template <RobotSetup S>
+  static Manifest of() {
+    Manifest m{.setup = std::string(S::name), .motion_values = S::motion_values,
+               .motion_meaning = std::string(S::motion_meaning), .regression_meaning = std::string(S::regression_meaning),
+               .failure_reasons = {}};
+    for (const auto& f : S::failure_names) m.failure_reasons.emplace_back(f);
+    return m;
   }
 };
 
@@ -190,10 +207,10 @@ inline nlohmann::json manifest_json(const Manifest& m) {
           {"seed", m.seed},
           {"motions", m.motions},
           {"motions_per_chunk", m.motions_per_chunk},
-          {"columns", columns},
-          {"motion", m.setup == "diffdrive" ? "v (m/s), omega (rad/s)" : "target x forward, y left (m, robot frame)"},
-          {"regression", m.setup == "diffdrive" ? "distance travelled (m)" : "duration (s), 0 on failure"},
-          {"failure_reasons", failure_names},
+          {"columns", columns(m.motion_values)},
+          {"motion", m.motion_meaning},
+          {"regression", m.regression_meaning},
+          {"failure_reasons", m.failure_reasons},
           {"terrains", terrains}};
 }
 
@@ -205,15 +222,23 @@ inline Manifest parse_manifest(std::string_view text, const std::string& name) {
   if (detail::get<int>(j, "version", name) != 1) throw Error(name + ": unsupported version (this lmp reads version 1)");
   Manifest m;
   m.setup = detail::get<std::string>(j, "setup", name);
-  if (m.setup != "diffdrive" && m.setup != "rover") throw Error(name + ": \"setup\" must be diffdrive or rover");
+  if (m.setup.empty()) throw Error(name + ": \"setup\" must name the robot");
   m.seed = detail::get<std::uint64_t>(j, "seed", name);
   m.motions = detail::get<std::size_t>(j, "motions", name);
   m.motions_per_chunk = detail::get<std::size_t>(j, "motions_per_chunk", name);
   if (m.motions_per_chunk == 0 || m.motions_per_chunk > 10'000'000) throw Error(name + ": motions_per_chunk out of range");
   if (m.motions > std::size_t(1) << 40) throw Error(name + ": \"motions\" out of range");
-  if (detail::get<std::vector<std::string>>(j, "columns", name) != std::vector<std::string>(columns.begin(), columns.end())) {
-    throw Error(name + ": unexpected columns (this lmp reads terrain, x, y, theta, motion0, motion1, success, "
+  const auto names = detail::get<std::vector<std::string>>(j, "columns", name);
+  m.motion_values = names.size() >= 8 ? names.size() - 7 : 0;
+  if (m.motion_values == 0 || m.motion_values > 64 || names != columns(m.motion_values)) {
+    throw Error(name + ": unexpected columns (this lmp reads terrain, x, y, theta, motion0 .. motionK, success, "
                        "regression, failure)");
+  }
+  m.motion_meaning = detail::get<std::string>(j, "motion", name);
+  m.regression_meaning = detail::get<std::string>(j, "regression", name);
+  m.failure_reasons = detail::get<std::vector<std::string>>(j, "failure_reasons", name);
+  if (m.failure_reasons.empty() || m.failure_reasons.front() != "none" || m.failure_reasons.size() > 256) {
+    throw Error(name + ": \"failure_reasons\" must list up to 256 reasons, the first \"none\"");
   }
   const auto it = j.find("terrains");
   if (it == j.end() || !it->is_array() || it->empty()) throw Error(name + ": \"terrains\" must be a non-empty array");
@@ -223,7 +248,7 @@ inline Manifest parse_manifest(std::string_view text, const std::string& name) {
   return m;
 }
 
-/// A dataset directory: dataset.json and chunks/chunk-NNNNNN.npy (float32 [n, 9], the columns).
+/// A dataset directory: dataset.json and chunks/chunk-NNNNNN.npy (float32 [n, columns]).
 class DatasetDirectory {
  public:
   explicit DatasetDirectory(std::filesystem::path root) : root_(std::move(root)) {}
@@ -256,16 +281,21 @@ class DatasetDirectory {
   }
 
   /// Writes chunk c atomically: a chunk file that exists is complete.
-  void write_chunk(std::size_t c, const std::vector<MotionRecord>& records) const {
+  /// \throws lmp::Error if a record does not fit the manifest (motion size, failure reason).
+  void write_chunk(const Manifest& m, std::size_t c, const std::vector<MotionRecord>& records) const {
+    const std::size_t width = m.motion_values + 7;
     std::vector<float> values;
-    values.reserve(records.size() * columns.size());
+    values.reserve(records.size() * width);
     for (const auto& r : records) {
-      for (const double v : {double(r.terrain), r.x, r.y, r.theta, r.motion[0], r.motion[1], r.success ? 1.0 : 0.0,
-                             r.regression, double(int(r.failure))}) {
-        values.push_back(float(v));
+      if (r.motion.size() != m.motion_values || r.failure < 0 || std::size_t(r.failure) >= m.failure_reasons.size()) {
+        throw Error(chunk_path(c).string() + ": a record with " + std::to_string(r.motion.size()) +
+                    " motion values or failure " + std::to_string(r.failure) + " does not fit the " + m.setup + " dataset");
       }
+      for (const double v : {double(r.terrain), r.x, r.y, r.theta}) values.push_back(float(v));
+      for (const double v : r.motion) values.push_back(float(v));
+      for (const double v : {r.success ? 1.0 : 0.0, r.regression, double(r.failure)}) values.push_back(float(v));
     }
-    const std::size_t shape[] = {records.size(), columns.size()};
+    const std::size_t shape[] = {records.size(), width};
     write_npy(chunk_path(c), shape, values);
   }
 
@@ -273,25 +303,30 @@ class DatasetDirectory {
   [[nodiscard]] std::vector<MotionRecord> read_chunk(const Manifest& m, std::size_t c) const {
     const auto path = chunk_path(c);
     const NpyArray a = read_npy(path);
-    if (a.shape.size() != 2 || a.shape[1] != columns.size() || a.shape[0] != m.chunk_size(c)) {
+    const auto names = columns(m.motion_values);
+    const std::size_t k = m.motion_values, success = k + 4, failure = k + 6;
+    if (a.shape.size() != 2 || a.shape[1] != names.size() || a.shape[0] != m.chunk_size(c)) {
       std::string shape;
       for (const auto d : a.shape) shape += (shape.empty() ? "" : " x ") + std::to_string(d);
       throw Error(path.string() + ": shape " + shape + ", expected " + std::to_string(m.chunk_size(c)) + " x " +
-                  std::to_string(columns.size()));
+                  std::to_string(names.size()));
     }
     std::vector<MotionRecord> records(a.shape[0]);
     for (std::size_t i = 0; i < records.size(); ++i) {
-      const float* row = a.data.data() + i * columns.size();
-      const auto bad = [&](std::size_t k, const char* why) {
-        return Error(path.string() + ": row " + std::to_string(i) + ", column " + columns[k] + ": " + why);
+      const float* row = a.data.data() + i * names.size();
+      const auto bad = [&](std::size_t column, const char* why) {
+        return Error(path.string() + ": row " + std::to_string(i) + ", column " + names[column] + ": " + why);
       };
-      for (std::size_t k = 0; k < columns.size(); ++k) {
-        if (!std::isfinite(row[k])) throw bad(k, "not finite");
+      for (std::size_t column = 0; column < names.size(); ++column) {
+        if (!std::isfinite(row[column])) throw bad(column, "not finite");
       }
       if (row[0] < 0 || row[0] >= float(m.terrains.size()) || row[0] != std::floor(row[0])) throw bad(0, "no such terrain");
-      if (row[6] != 0 && row[6] != 1) throw bad(6, "must be 0 or 1");
-      if (row[8] < 0 || row[8] >= float(failure_names.size()) || row[8] != std::floor(row[8])) throw bad(8, "no such reason");
-      records[i] = {std::uint32_t(row[0]), row[1], row[2], row[3], {row[4], row[5]}, row[6] == 1, row[7], Failure(int(row[8]))};
+      if (row[success] != 0 && row[success] != 1) throw bad(success, "must be 0 or 1");
+      if (row[failure] < 0 || row[failure] >= float(m.failure_reasons.size()) || row[failure] != std::floor(row[failure])) {
+        throw bad(failure, "no such reason");
+      }
+      records[i] = {std::uint32_t(row[0]), row[1], row[2], row[3], std::vector<double>(row + 4, row + 4 + k),
+                    row[success] == 1, row[k + 5], int(row[failure])};
     }
     return records;
   }

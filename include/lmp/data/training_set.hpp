@@ -13,7 +13,7 @@
 
 #include <lmp/data/dataset.hpp>
 #include <lmp/eval/metrics.hpp>
-#include <lmp/model/setups.hpp>
+#include <lmp/model/setup.hpp>
 #include <lmp/nn/initialise.hpp>
 #include <lmp/nn/training.hpp>
 #include <lmp/random.hpp>
@@ -21,28 +21,15 @@
 
 namespace lmp::data {
 
-/// How a setup turns a dataset record into its network's inputs: the same encodings as the
-/// setup's CnnModel, so that a trained network plans with what it learned.
-template <class Setup>
-struct SetupInputs;
-
-template <>
-struct SetupInputs<DiffDriveSetup> {
-  static DiffDriveSetup::Net::Motion motion(const MotionRecord& r) {
-    return UnicycleControls{}.encode({}, Twist{r.motion[0], r.motion[1]}).cast<float>();
-  }
-  static bool has_regression(const MotionRecord&) { return true; }  // distance, also up to a contact
-};
-
-template <>
-struct SetupInputs<RoverSetup> {
-  static RoverSetup::Net::Motion motion(const MotionRecord& r) { return {float(r.motion[0]), float(r.motion[1])}; }
-  static bool has_regression(const MotionRecord& r) { return r.success; }  // failures have no duration
-};
+/// Whether record r has a regression label for setup S (a failed rover motion has no duration).
+template <RobotSetup S>
+bool has_regression(const MotionRecord& r) {
+  return r.success || S::regression_on_failure;
+}
 
 /// The motions of a dataset with their terrains, for a setup: cuts each record's patch from
 /// its terrain on demand (datasets hold no patches).
-template <class Setup>
+template <RobotSetup Setup>
 class TrainingSet {
  public:
   using Net = typename Setup::Net;
@@ -50,9 +37,9 @@ class TrainingSet {
 
   /// \throws lmp::Error if the dataset was collected for another setup.
   explicit TrainingSet(const Dataset& dataset) : dataset_(dataset) {
-    const std::string want = std::is_same_v<Setup, RoverSetup> ? "rover" : "diffdrive";
-    if (dataset.manifest.setup != want) {
-      throw Error("training: the dataset holds " + dataset.manifest.setup + " motions, not " + want + " ones");
+    if (dataset.manifest.setup != Setup::name || dataset.manifest.motion_values != Setup::motion_values) {
+      throw Error("training: the dataset holds " + dataset.manifest.setup + " motions, not " + std::string(Setup::name) +
+                  " ones");
     }
     for (const auto& t : dataset.manifest.terrains) terrains_.push_back(t.make());
   }
@@ -83,18 +70,22 @@ class TrainingSet {
       extract_patch<patch_size>(terrains_[r.terrain], {r.x, r.y}, r.theta, Setup::geometry, patch);
       if (mirror) patch.rowwise().reverseInPlace();  // columns run to the robot's right
       std::copy(patch.data(), patch.data() + Net::patch_values, patches.begin() + std::ptrdiff_t(k * Net::patch_values));
-      auto motion = SetupInputs<Setup>::motion(r);
-      if (mirror) motion[1] = -motion[1];  // the target's y (left)
-      out.push_back({patches.data() + k * Net::patch_values, motion, r.success, SetupInputs<Setup>::has_regression(r),
+      auto motion = Setup::network_motion(r.motion);
+      if constexpr (Setup::mirror_symmetric) {
+        if (mirror) motion = Setup::mirror(motion);
+      }
+      out.push_back({patches.data() + k * Net::patch_values, motion, r.success, has_regression<Setup>(r),
                      float(r.regression)});
     }
   }
 
   /// The ids of the mirrored copies of records `ids`: a robot that is left-right symmetric
   /// (the rover, not the diffdrive with its arm on the right) meets the mirrored terrain with
-  /// the mirrored target as it met the original, which doubles the training data. The patch's
+  /// the mirrored motion as it met the original, which doubles the training data. The patch's
   /// cells sit at -s/2 .. s/2 - 1 across, so the mirror image is shifted by one cell (2 cm).
-  [[nodiscard]] std::vector<std::size_t> mirrored(std::span<const std::size_t> ids) const {
+  [[nodiscard]] std::vector<std::size_t> mirrored(std::span<const std::size_t> ids) const
+    requires(Setup::mirror_symmetric)
+  {
     std::vector<std::size_t> out;
     for (const std::size_t i : ids) out.push_back(i + dataset_.motions.size());
     return out;
@@ -114,7 +105,7 @@ struct FitOptions {
   int threads = 1;
   int patience = 4;  ///< epochs without a better validation loss before stopping early
   std::optional<double> regression_weight;  ///< of the squared error in the loss; default: the setup's
-  std::optional<bool> mirror;  ///< add the mirrored training motions; default: the setup's
+  std::optional<bool> mirror;  ///< add the mirrored training motions; default: if the setup is mirror-symmetric
 };
 
 /// What one epoch did.
@@ -128,10 +119,10 @@ struct EpochReport {
 
 /// The network's loss (with the given weight of the regression) and success scores on records
 /// `ids`, in blocks (no dropout, no change).
-template <class Setup>
+template <RobotSetup Setup>
 std::pair<double, std::vector<double>> score(typename Setup::Net& net, const TrainingSet<Setup>& set,
                                              std::span<const std::size_t> ids, int threads,
-                                             double regression_weight = Setup::regression_weight) {
+                                             double regression_weight = training_defaults<Setup>().regression_weight) {
   nn::Trainer<typename Setup::Net> evaluator(net, {}, threads, 0, regression_weight);
   std::vector<float> patches;
   std::vector<nn::TrainingSample<typename Setup::Net>> samples;
@@ -151,13 +142,13 @@ std::pair<double, std::vector<double>> score(typename Setup::Net& net, const Tra
 /// Sets the regression output's bias to the mean label of records `ids`, so that training
 /// starts from the best constant prediction instead of spending its first epochs moving a
 /// bias by Adam's small steps (durations average 4 s).
-template <class Setup>
+template <RobotSetup Setup>
 void start_regression_at_mean(typename Setup::Net& net, const TrainingSet<Setup>& set, std::span<const std::size_t> ids) {
   double sum = 0;
   std::size_t n = 0;
   for (const std::size_t i : ids) {
     const MotionRecord& r = set.dataset().motions[i % set.dataset().motions.size()];  // mirrored copies too
-    if (SetupInputs<Setup>::has_regression(r)) sum += r.regression, ++n;
+    if (has_regression<Setup>(r)) sum += r.regression, ++n;
   }
   if (n > 0) net.parameters().back() = float(sum / double(n));  // the last bias: the regression output's
 }
@@ -166,14 +157,14 @@ void start_regression_at_mean(typename Setup::Net& net, const TrainingSet<Setup>
 /// epoch, and keeps the parameters of the epoch with the lowest validation loss (early stopping
 /// after `patience` epochs without improvement). Deterministic for a seed and thread count.
 /// `on_batch(done, total)` and `on_epoch(report)` report progress.
-template <class Setup>
+template <RobotSetup Setup>
 std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>& set, const FitOptions& o,
                              const std::function<void(std::size_t, std::size_t)>& on_batch,
                              const std::function<void(const EpochReport&)>& on_epoch) {
   if (o.epochs < 1 || o.batch < 1 || !(o.learning_rate > 0) || o.threads < 1 || o.patience < 1) {
     throw Error("training: epochs, batch, learning rate, threads and patience must be positive");
   }
-  const double regression_weight = o.regression_weight.value_or(Setup::regression_weight);
+  const double regression_weight = o.regression_weight.value_or(training_defaults<Setup>().regression_weight);
   if (!(regression_weight >= 0) || !std::isfinite(regression_weight)) {
     throw Error("training: the regression weight must be finite and not negative");
   }
@@ -183,9 +174,13 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
 
   nn::initialise(net, o.seed);
   start_regression_at_mean(net, set, train);
-  if (o.mirror.value_or(Setup::mirror_symmetric)) {
-    const auto copies = set.mirrored(train);
-    train.insert(train.end(), copies.begin(), copies.end());
+  if constexpr (Setup::mirror_symmetric) {
+    if (o.mirror.value_or(true)) {
+      const auto copies = set.mirrored(train);
+      train.insert(train.end(), copies.begin(), copies.end());
+    }
+  } else if (o.mirror.value_or(false)) {
+    throw Error("training: " + std::string(Setup::name) + " is not mirror-symmetric; it cannot train on mirrored motions");
   }
   nn::Trainer<typename Setup::Net> trainer(net, {.learning_rate = o.learning_rate}, o.threads, o.seed,
                                            regression_weight);

@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+#pragma once
+
+#include <array>
+#include <span>
+#include <string_view>
+
+#include <lmp/model/cnn_model.hpp>
+#include <lmp/model/encodings.hpp>
+#include <lmp/model/setup.hpp>
+#include <lmp/nn/architectures.hpp>
+#include <lmp/sim/failure.hpp>
+#include <lmp/space/r2.hpp>
+#include <lmp/terrain/patch.hpp>
+
+namespace lmp {
+
+/// Setup A: a skid-steer rover on rough terrain, planning over positions with a fixed heading
+/// (Guzzi et al. 2020, Sec. V-A): 100 x 100 patches at 2 cm with the centre height subtracted,
+/// RRT* with range 0.45 m, edges feasible above tau = 0.5, goals within 0.3 m.
+struct RoverSetup {
+  static constexpr std::string_view name = "rover";
+  using Net = nn::RoverNet<float>;
+  using Model = CnnModel<Net, FixedHeadingTargets>;
+  using Space = R2Space<double>;
+  static constexpr PatchGeometry geometry{.resolution = 0.02, .subtract_centre_height = true};
+  static constexpr double range = 0.45;
+  static constexpr double tau = 0.5;
+  static constexpr double goal_tolerance = 0.3;
+  /// Plans keep this far inside the map: the data never had the rover nearer the edge, and
+  /// patches there would show the unknown beyond it.
+  static constexpr double map_margin = 0.7;
+  /// Plan files hold each waypoint with the heading it is planned at (the fixed one).
+  static constexpr std::array<std::string_view, 3> state_fields{"x", "y", "theta"};
+
+  static constexpr std::size_t motion_values = 2;
+  static constexpr std::string_view motion_meaning = "target x forward, y left (m, robot frame)";
+  static constexpr std::string_view regression_meaning = "duration (s), 0 on failure";
+  static constexpr bool regression_on_failure = false;  // a failed motion has no duration
+  static constexpr auto failure_names = sim::failure_names;  // MuJoCo's: stuck, flipped, timeout, off_map
+  static constexpr bool mirror_symmetric = true;
+
+  static Net::Motion network_motion(std::span<const double> target) { return {float(target[0]), float(target[1])}; }
+  static Net::Motion mirror(const Net::Motion& target) { return {target[0], -target[1]}; }  // y is left
+
+  /// Durations (mean 4 s, standard deviation 1.8 s in data/rover) weigh 1/4 in the loss.
+  static constexpr TrainingDefaults training{.regression_weight = 0.25};
+};
+
+static_assert(RobotSetup<RoverSetup>);
+
+}  // namespace lmp

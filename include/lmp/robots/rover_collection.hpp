@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+#pragma once
+
+// Needs MuJoCo (LMP_HAVE_MUJOCO), as sim/rover.hpp.
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include <lmp/data/dataset.hpp>
+#include <lmp/random.hpp>
+#include <lmp/robots/rover.hpp>
+#include <lmp/sim/rover.hpp>
+
+namespace lmp {
+
+/// The rover's terrains: 5 m x 5 m at 2 cm, the six families in turn, each as high as keeps the
+/// success rate of the chained motions near 70% (the paper's data: 76% successful).
+inline std::vector<data::TerrainRef> rover_terrains(std::size_t count, std::uint64_t seed) {
+  static constexpr std::array<std::pair<TerrainFamily, double>, 6> heights{
+      {{TerrainFamily::bumps, 0.5}, {TerrainFamily::holes, 0.18}, {TerrainFamily::slope_rocks, 0.3},
+       {TerrainFamily::steps, 0.25}, {TerrainFamily::rails, 0.18}, {TerrainFamily::bars, 0.3}}};
+  std::vector<data::TerrainRef> terrains;
+  const auto splits = data::split_terrains(count);
+  for (std::size_t t = 0; t < count; ++t) {
+    data::TerrainRef ref{.generator = "family", .split = splits[t]};
+    ref.obstacles.seed = ref.family.seed = seed * 1'000'003 + t;
+    ref.family.family = heights[t % heights.size()].first;
+    ref.family.max_height = heights[t % heights.size()].second;
+    ref.family.size = 5;
+    ref.family.cells = 250;
+    terrains.push_back(ref);
+  }
+  return terrains;
+}
+
+/// The rover's collection protocol (a data::ChunkCollector): from random poses (kept
+/// RoverSetup::map_margin inside the map) the rover settles, then drives to targets 0.15-0.5 m
+/// away in random directions, chaining up to four motions while they succeed. Poses where it
+/// rolls over while settling are drawn again.
+struct RoverCollector {
+  std::vector<data::MotionRecord> operator()(const Heightmap& map, const data::Manifest& m, std::size_t c) const {
+    sim::RoverSimulator simulator(map);
+    Rng rng(m.chunk_seed(c));
+    std::vector<data::MotionRecord> records;
+    const std::size_t n = m.chunk_size(c);
+    const Eigen::Vector2d margin = Eigen::Vector2d::Constant(RoverSetup::map_margin);
+    const Eigen::Vector2d lo = map.origin() + margin, hi = map.origin() + map.extent() - margin;
+    while (records.size() < n) {
+      Pose2<double> start = simulator.settle({uniform(rng, lo.x(), hi.x()), uniform(rng, lo.y(), hi.y()), uniform(rng, -M_PI, M_PI)});
+      if (simulator.up_z() < 0.5) continue;
+      for (int k = 0; k < 4 && records.size() < n; ++k) {
+        const double d = uniform(rng, 0.15, 0.5), a = uniform(rng, -M_PI, M_PI);
+        const auto o = simulator.drive_to(start.position() + d * Eigen::Vector2d(std::cos(start.theta + a), std::sin(start.theta + a)));
+        records.push_back({std::uint32_t(m.chunk_terrain(c)), start.x, start.y, start.theta, {d * std::cos(a), d * std::sin(a)},
+                           o.success, o.success ? o.duration : 0.0, int(o.failure)});
+        if (!o.success) break;
+        start = simulator.pose();
+      }
+    }
+    return records;
+  }
+};
+
+}  // namespace lmp
