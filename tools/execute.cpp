@@ -11,21 +11,21 @@
 #include <vector>
 
 #include <lmp/cost/edge_costs.hpp>
-#include <lmp/eval/metrics.hpp>
-#include <lmp/eval/subpaths.hpp>
+#include <lmp/experiment/pairs.hpp>
+#include <lmp/experiment/paths.hpp>
+#include <lmp/experiment/report_json.hpp>
+#include <lmp/experiment/start_noise.hpp>
 #include <lmp/model/geometric_json.hpp>
-#include <lmp/planner/plan_json.hpp>
 #include <lmp/model/geometric_model.hpp>
-#include <lmp/robots/diffdrive.hpp>
-#include <lmp/robots/rover.hpp>
 #include <lmp/nn/weights.hpp>
+#include <lmp/planner/plan_json.hpp>
 #include <lmp/planner/rrt_star.hpp>
 #include <lmp/random.hpp>
+#include <lmp/robots/diffdrive.hpp>
+#include <lmp/robots/rover.hpp>
 #include <lmp/sim/diffdrive.hpp>
 #include <lmp/sim/execution.hpp>
 #include <lmp/terrain/heightmap_io.hpp>
-#include <lmp/viz/eval_plots.hpp>
-#include <lmp/viz/plan_picture.hpp>
 #ifdef LMP_HAVE_MUJOCO
 #include <lmp/sim/rover.hpp>
 #endif
@@ -38,18 +38,17 @@ namespace lmp::cli {
 namespace {
 
 #ifdef LMP_HAVE_MUJOCO
-sim::PlanRun run_rover(sim::RoverSimulator& simulator, std::vector<Pose2<double>> states, const StartNoise& noise,
-                       Rng& rng) {
-  states.front() = jittered(states.front(), noise, rng);
+sim::PlanRun run_rover(sim::RoverSimulator& simulator, std::vector<Pose2<double>> states,
+                       const experiment::StartNoise& noise, Rng& rng) {
+  states.front() = experiment::jittered(states.front(), noise, rng);
   return sim::execute_waypoints(simulator, states);
 }
 #endif
 
-sim::PlanRun run_diffdrive(const sim::DiffDriveSimulator& simulator, const PlanFile& plan, const StartNoise& noise,
-                           Rng& rng) {
-  std::vector<Twist> controls;
-  for (const auto& e : plan.edges) controls.push_back(*e.control);
-  return sim::execute_controls(simulator, jittered(plan.states.front(), noise, rng), controls, UnicycleLimits{}.duration);
+sim::PlanRun run_diffdrive(const sim::DiffDriveSimulator& simulator, const std::vector<Pose2<double>>& states,
+                           const std::vector<Twist>& controls, const experiment::StartNoise& noise, Rng& rng) {
+  return sim::execute_controls(simulator, experiment::jittered(states.front(), noise, rng), controls,
+                               UnicycleLimits{}.duration);
 }
 
 #ifndef LMP_HAVE_MUJOCO
@@ -81,16 +80,27 @@ Command execute_command() {
 int run_execute(const Command& c) {
   const PlanFile plan = read_plan_json(c.text("plan"));
   if (!plan.solved || plan.edges.empty()) c.fail(c.text("plan") + " holds no path to run (the planner found none)");
+  if (plan.setup != "rover" && plan.setup != "diffdrive") {
+    c.fail(c.text("plan") + " is a plan of the " + plan.setup + " robot; lmp execute runs rover and diffdrive plans");
+  }
   const bool rover = plan.setup == "rover";
+  if (plan.state_fields != pose_fields().names) c.fail(c.text("plan") + ": " + plan.setup + " states must be x, y, theta");
+  std::vector<Pose2<double>> states;
+  for (const auto& s : plan.states) states.push_back({s[0], s[1], s[2]});
+  std::vector<Twist> controls;
+  if (!rover) {
+    if (plan.control_fields != twist_fields().names) c.fail(c.text("plan") + ": a diffdrive plan needs its controls v, omega");
+    for (const auto& e : plan.edges) controls.push_back({e.control[0], e.control[1]});
+  }
   const Heightmap map = read_map(c);
-  for (const auto& q : plan.states) {
+  for (const auto& q : states) {
     if (!map.contains(q.x, q.y)) {
       c.fail("the plan leaves the map " + c.text("map") + " at (" + std::to_string(q.x) + ", " + std::to_string(q.y) +
              "): was it made on another map or resolution?");
     }
   }
   const std::size_t runs = std::size_t(c.count("runs", 1'000'000));
-  const StartNoise noise = start_noise(c, rover);
+  const experiment::StartNoise noise = start_noise(c, rover);
   const std::uint64_t seed = c.seed("seed");
   double predicted = 1;
   for (const auto& e : plan.edges) predicted *= e.p_success;
@@ -109,11 +119,11 @@ int run_execute(const Command& c) {
     Rng rng(derive_seed(seed, r));
     sim::PlanRun run;
 #ifdef LMP_HAVE_MUJOCO
-    if (rover) run = run_rover(*mujoco, plan.states, noise, rng);
+    if (rover) run = run_rover(*mujoco, states, noise, rng);
 #endif
-    if (!rover) run = run_diffdrive(*diffdrive, plan, noise, rng);
+    if (!rover) run = run_diffdrive(*diffdrive, states, controls, noise, rng);
     successes += run.success();
-    all.push_back(run_json(run));
+    all.push_back(experiment::run_json(run, sim::failure_names));
     bar.add(1);
   }
   bar.finish();
@@ -137,177 +147,50 @@ int run_execute(const Command& c) {
 
 namespace {
 
-// One model's path for one start/goal pair, and its execution.
-struct PathTrial {
-  bool solved = false;
-  std::vector<Eigen::Vector2d> path;
-  std::vector<double> predicted_success, predicted_duration;
-  sim::PlanRun run;
-};
-
-// Start/goal pairs inside the mask, at least `min_distance` apart, drawn from the seed.
-std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> random_pairs(const Heightmap& map, const std::vector<bool>& allowed,
-                                                                       std::size_t n, double min_distance, Rng& rng) {
-  std::vector<Eigen::Vector2d> cells;
-  for (Eigen::Index r = 0; r < map.rows(); ++r) {
-    for (Eigen::Index col = 0; col < map.cols(); ++col) {
-      if (allowed[std::size_t(r * map.cols() + col)]) {
-        cells.push_back(map.origin() + map.resolution() * Eigen::Vector2d(double(col) + 0.5, double(r) + 0.5));
-      }
-    }
-  }
-  if (cells.empty()) throw Error("experiment: the mask allows no start or goal");
-  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> pairs;
-  for (int attempt = 0; pairs.size() < n; ++attempt) {
-    if (attempt > 1000 * int(n) + 1000) {
-      throw Error("experiment: no start/goal pairs " + std::to_string(min_distance) + " m apart inside the mask");
-    }
-    const auto& a = cells[uniform_index(rng, cells.size())];
-    const auto& b = cells[uniform_index(rng, cells.size())];
-    if ((a - b).norm() >= min_distance) pairs.emplace_back(a, b);
-  }
-  return pairs;
+// The mask from --mask, within the rover's margin.
+experiment::Mask read_mask(const Command& c, const Heightmap& map) {
+  const experiment::Mask inside = experiment::inside_margin(map, RoverSetup::map_margin);
+  if (!c.is_set("mask")) return inside;
+  return experiment::restricted(inside, read_png(c.text("mask")), "--mask " + c.text("mask"));
 }
 
-// The mask as one flag per map cell (row 0 = smallest y, as the heightmap): a PNG of the map's
-// size whose non-zero pixels allow starts and goals; never within the rover's map margin.
-std::vector<bool> read_mask(const Command& c, const Heightmap& map) {
-  std::vector<bool> allowed(std::size_t(map.rows() * map.cols()));
-  const Box<double, 2> inside = rover_planning_box(map);
-  for (Eigen::Index r = 0; r < map.rows(); ++r) {
-    for (Eigen::Index col = 0; col < map.cols(); ++col) {
-      const Eigen::Vector2d p = map.origin() + map.resolution() * Eigen::Vector2d(double(col) + 0.5, double(r) + 0.5);
-      allowed[std::size_t(r * map.cols() + col)] = inside.contains(p);
-    }
-  }
-  if (!c.is_set("mask")) return allowed;
-  const Image mask = read_png(c.text("mask"));
-  if (mask.width != map.cols() || mask.height != map.rows()) {
-    c.fail("--mask " + c.text("mask") + " is " + std::to_string(mask.width) + " x " + std::to_string(mask.height) +
-           " pixels, the map " + std::to_string(map.cols()) + " x " + std::to_string(map.rows()) + " cells: they must match");
-  }
-  for (Eigen::Index r = 0; r < map.rows(); ++r) {
-    for (Eigen::Index col = 0; col < map.cols(); ++col) {
-      const std::size_t pixel = (std::size_t(map.rows() - 1 - r) * std::size_t(mask.width) + std::size_t(col)) *
-                                std::size_t(mask.channels);  // image rows run top down
-      allowed[std::size_t(r * map.cols() + col)] = allowed[std::size_t(r * map.cols() + col)] && mask.samples[pixel] != 0;
-    }
-  }
-  return allowed;
-}
-
-// AUC, or null when one outcome is missing.
-nlohmann::json auc_or_null(const std::vector<double>& scores, const std::vector<bool>& labels) {
-  std::size_t positives = 0;
-  for (const bool l : labels) positives += l;
-  if (positives == 0 || positives == labels.size()) return nullptr;
-  return roc_auc(scores, labels);
-}
-
-
-// Table I, the executed success and the sub-path figures of one model's trials, as JSON;
-// writes the pictures into `dir` with names starting `prefix`.
-nlohmann::json analyse(const std::vector<PathTrial>& trials, const Heightmap& map, const std::filesystem::path& dir,
-                       const std::string& prefix) {
-  std::vector<double> motion_p, path_p, sub_p, sub_predicted_duration, sub_duration;
-  std::vector<bool> motion_ok, path_ok, sub_ok;
-  std::size_t solved = 0, succeeded = 0;
-  nlohmann::json paths = nlohmann::json::array();
-  for (const auto& t : trials) {
-    nlohmann::json j{{"solved", t.solved}};
-    if (t.solved) {
-      ++solved;
-      succeeded += t.run.success();
-      double p = 1;
-      for (const double e : t.predicted_success) p *= e;
-      path_p.push_back(p);
-      path_ok.push_back(t.run.success());
-      std::vector<bool> ran_ok;
-      std::vector<double> ran_duration;
-      for (std::size_t k = 0; k < t.run.segments.size(); ++k) {
-        motion_p.push_back(t.predicted_success[k]);
-        motion_ok.push_back(t.run.segments[k].success);
-        ran_ok.push_back(t.run.segments[k].success);
-        ran_duration.push_back(t.run.segments[k].duration);
-      }
-      for (const auto& s : sub_paths(t.predicted_success, t.predicted_duration, ran_ok, ran_duration)) {
-        sub_p.push_back(s.predicted_success);
-        sub_ok.push_back(s.success);
-        if (s.success) sub_predicted_duration.push_back(s.predicted_duration), sub_duration.push_back(s.duration);
-      }
-      nlohmann::json path = nlohmann::json::array();
-      for (const auto& q : t.path) path.push_back({q.x(), q.y()});
-      j["path"] = path;
-      j["predicted_success"] = p;
-      j["run"] = run_json(t.run);
-    }
-    paths.push_back(j);
-  }
-  const auto table = calibration(sub_p, sub_ok, 20);
-  double worst_gap = 0;  // in bins of >= 50 sub-paths
-  for (const auto& b : table) {
-    if (b.count >= 50) worst_gap = std::max(worst_gap, std::abs(b.observed - b.mean_predicted));
-  }
-  const auto row = [](const std::vector<double>& p, const std::vector<bool>& ok) {
-    std::size_t positives = 0;
-    for (const bool l : ok) positives += l;
-    return nlohmann::json{{"count", ok.size()}, {"successes", positives}, {"auc", auc_or_null(p, ok)}};
-  };
-  double executed_time = 0;
-  for (const auto& t : trials) {
-    if (t.solved && t.run.success()) executed_time += t.run.duration();
-  }
-  write_png(dir / (prefix + "subpath-calibration.png"), calibration_picture(table));
-  if (!sub_duration.empty()) {
-    write_png(dir / (prefix + "subpath-duration.png"),
-              regression_picture(sub_predicted_duration, sub_duration, 3.0, "SUB-PATH DURATION (S)"));
-  }
-  MapCanvas canvas(map, hillshade(map));  // every path, green if its run succeeded, red if not
-  for (const auto& t : trials) {
-    for (std::size_t k = 0; k + 1 < t.path.size(); ++k) {
-      canvas.line(t.path[k], t.path[k + 1], probability_colour(t.run.success() ? 1 : 0), 2, 0.8);
-    }
-  }
-  write_png(dir / (prefix + "paths.png"), canvas.image());
-  return {{"solved", solved},
-          {"executed_success_rate", solved ? double(succeeded) / double(solved) : 0.0},
-          {"mean_duration_of_successful_paths", succeeded ? executed_time / double(succeeded) : 0.0},
-          {"table_1", {{"motions", row(motion_p, motion_ok)}, {"paths", row(path_p, path_ok)}, {"sub_paths", row(sub_p, sub_ok)}}},
-          {"sub_path_calibration", calibration_json(table)},
-          {"sub_path_ece", expected_calibration_error(table)},
-          {"sub_path_worst_gap_in_bins_of_50", worst_gap},
-          {"sub_path_durations", regression_json(binned_regression(sub_predicted_duration, sub_duration, 3.0))},
-          {"paths", paths}};
-}
-
-void print_summary(const std::string& name, const nlohmann::json& r, std::size_t pairs) {
-  const auto& t = r["table_1"];
-  std::cout << name << ": " << r["solved"] << " of " << pairs << " pairs solved, executed success "
-            << 100 * r["executed_success_rate"].get<double>() << "%; AUC motions " << t["motions"]["auc"] << " ("
-            << t["motions"]["count"] << "), paths " << t["paths"]["auc"] << " (" << t["paths"]["count"] << "), sub-paths "
-            << t["sub_paths"]["auc"] << " (" << t["sub_paths"]["count"] << "); sub-path ECE " << r["sub_path_ece"]
-            << ", worst gap in bins of >= 50: " << r["sub_path_worst_gap_in_bins_of_50"] << "\n";
+// The report as JSON, its pictures written into `dir` with names starting `prefix`.
+nlohmann::json write_report(const std::vector<experiment::PathTrial>& trials, const Heightmap& map,
+                            const std::filesystem::path& dir, const std::string& prefix, const std::string& name) {
+  const experiment::PathReport r = experiment::analyse(trials);
+  const auto pictures = experiment::path_pictures(r, trials, map);
+  write_png(dir / (prefix + "subpath-calibration.png"), pictures.calibration);
+  if (pictures.durations) write_png(dir / (prefix + "subpath-duration.png"), *pictures.durations);
+  write_png(dir / (prefix + "paths.png"), pictures.paths);
+  const nlohmann::json j = experiment::report_json(r, trials, sim::failure_names);
+  const auto& t = j["table_1"];
+  std::cout << name << ": " << r.solved << " of " << r.trials << " pairs solved, executed success "
+            << 100 * r.executed_success_rate() << "%; AUC motions " << t["motions"]["auc"] << " (" << r.motions.count
+            << "), paths " << t["paths"]["auc"] << " (" << r.paths.count << "), sub-paths " << t["sub_paths"]["auc"] << " ("
+            << r.sub_paths.count << "); sub-path ECE " << r.sub_path_ece << ", worst gap in bins of >= 50: "
+            << r.sub_path_worst_gap << "\n";
+  return j;
 }
 
 #ifdef LMP_HAVE_MUJOCO
 // Plans from start to goal with `model` (RRT*, survival risk, the rover's tau and range) and,
 // when it finds a path, drives it in the simulator from a start moved by `noise`.
 template <class Model>
-PathTrial plan_and_run(const Model& model, const Heightmap& map, sim::RoverSimulator& simulator,
+experiment::PathTrial plan_and_run(const Model& model, const Heightmap& map, sim::RoverSimulator& simulator,
                        const Eigen::Vector2d& start, const Eigen::Vector2d& goal, double heading, const Budget& budget,
                        std::uint64_t seed, Rng noise) {
   using Setup = RoverSetup;
   RrtStar<Setup::Space, Model, SurvivalRisk> planner(Setup::Space(rover_planning_box(map)), model, {},
       {.range = Setup::range, .tau = Setup::tau, .seed = seed, .budget = budget});
   const auto plan = planner.solve(start, {goal, Setup::goal_tolerance});
-  PathTrial t;
+  experiment::PathTrial t;
   t.solved = plan.solved;
   if (!plan.solved) return t;
   t.path = plan.states;
   for (const auto& e : plan.estimates) t.predicted_success.push_back(e.success), t.predicted_duration.push_back(e.duration);
   std::vector<Pose2<double>> states;
   for (const auto& p : plan.states) states.push_back({p.x(), p.y(), heading});
-  t.run = run_rover(simulator, states, {0.02, 0.035}, noise);
+  t.run = run_rover(simulator, states, experiment::rover_start_noise, noise);
   return t;
 }
 #endif
@@ -359,8 +242,8 @@ int run_experiment(const Command& c) {
   const Budget budget = planning_budget(c);
   const std::uint64_t seed = c.seed("seed");
   Rng rng(seed);
-  const auto pairs = random_pairs(*map, allowed, n, c.positive("min-distance"), rng);
-  std::vector<PathTrial> cnn(n), geometric(n);
+  const auto pairs = experiment::random_pairs(*map, allowed, n, c.positive("min-distance"), rng);
+  std::vector<experiment::PathTrial> cnn(n), geometric(n);
   ProgressBar bar("pairs", n);
   parallel_for(n, threads, [&] { return std::make_unique<sim::RoverSimulator>(*map); },
                [&](std::size_t i, std::unique_ptr<sim::RoverSimulator>& simulator) {
@@ -389,12 +272,10 @@ int run_experiment(const Command& c) {
                         {"planning_iterations", budget_iterations_json(budget)},
                         {"seed", seed},
                         {"start_goal_pairs", pair_list},
-                        {"cnn", analyse(cnn, *map, dir, "")}};
-  print_summary("CNN", report["cnn"], n);
+                        {"cnn", write_report(cnn, *map, dir, "", "CNN")}};
   if (baseline) {
     report["baseline_parameters"] = c.text("baseline");
-    report["geometric"] = analyse(geometric, *map, dir, "geometric-");
-    print_summary("geometric baseline", report["geometric"], n);
+    report["geometric"] = write_report(geometric, *map, dir, "geometric-", "geometric baseline");
   }
   write_json(dir / "experiment.json", report);
   std::cout << "wrote " << dir.string() << "/experiment.json and the pictures\n";

@@ -11,6 +11,7 @@
 
 #include <lmp/data/training_set.hpp>
 #include <lmp/eval/metrics.hpp>
+#include <lmp/experiment/report_json.hpp>
 #include <lmp/planner/plan_json.hpp>
 #include <lmp/nn/weights.hpp>
 #include <lmp/version.hpp>
@@ -144,14 +145,14 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
                               {"loss", loss},
                               {"auc", auc},
                               {"ece", ece},
-                              {"calibration", calibration_json(table)},
+                              {"calibration", experiment::calibration_json(table)},
                               {"tau", tau},
                               {"precision", pr.precision},
                               {"recall", pr.recall},
                               {"regression_mae", labelled ? abs_error / double(labelled) : 0.0},
                               {"regression_labelled", labelled},
                               {"regression_bin_width", regression_bin},
-                              {"regression_bins", regression_json(binned_regression(predicted, truth, regression_bin))}};
+                              {"regression_bins", experiment::regression_json(binned_regression(predicted, truth, regression_bin))}};
   write_json(c.text("out"), report);
   if (c.is_set("pictures")) {
     const std::filesystem::path dir = c.text("pictures");

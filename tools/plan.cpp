@@ -42,8 +42,17 @@ struct Query {
 template <class PlanT, class Planner, class PoseOf>
 int finish(const Command& c, const Heightmap& map, const Query& q, const PlanT& plan, const Planner& planner,
            PoseOf pose) {
-  nlohmann::json j = plan_json(plan, pose);
-  j["setup"] = c.text("setup");
+  using State = typename decltype(plan.states)::value_type;
+  const PlanFields<State> states{{"x", "y", "theta"}, [&](const State& s) {
+                                   const Pose2<double> p = pose(s);
+                                   return std::vector<double>{p.x, p.y, p.theta};
+                                 }};
+  nlohmann::json j;
+  if constexpr (requires { plan.controls; }) {
+    j = plan_json(c.text("setup"), plan, states, twist_fields());
+  } else {
+    j = plan_json(c.text("setup"), plan, states);
+  }
   j["planner"] = c.is_set("planner") ? c.text("planner") : (c.text("setup") == "rover" ? "rrtstar" : "sst");
   j["map"] = c.text("map");
   j["tau"] = q.tau;

@@ -2,8 +2,8 @@
 // Copyright (c) 2026 the lmp authors
 #pragma once
 
-// What lmp plan, lmp execute and the experiments share: maps and numbers from the options,
-// start noise, runs as JSON.
+// What lmp plan, lmp execute and the experiments share: maps, numbers, budgets and start
+// noise from the options.
 
 #include <nlohmann/json.hpp>
 
@@ -12,14 +12,12 @@
 #include <string>
 #include <vector>
 
-#include <lmp/eval/metrics.hpp>
+#include <lmp/experiment/start_noise.hpp>
 #include <lmp/robots/diffdrive.hpp>
 #include <lmp/robots/rover.hpp>
 #include <lmp/parallel.hpp>
 #include <lmp/planner/budget.hpp>
-#include <lmp/random.hpp>
 #include <lmp/space/bounds.hpp>
-#include <lmp/sim/execution.hpp>
 #include <lmp/terrain/heightmap_io.hpp>
 
 #include "cli.hpp"
@@ -27,38 +25,16 @@
 
 namespace lmp::cli {
 
-// How far each run's start is moved from the plan's start, uniformly in each coordinate, so
-// that runs of one plan differ as a real robot's would (defaults per setup).
-struct StartNoise {
-  double position = 0, heading = 0;
-};
-
-/// The noise from --position-noise and --heading-noise, defaults per setup: 2 cm and 2 degrees
-/// for the rover (it settles where it is put), 2 mm and 1 degree for the diffdrive.
-inline StartNoise start_noise(const Command& c, bool rover) {
-  StartNoise n = rover ? StartNoise{0.02, 0.035} : StartNoise{0.002, 0.0175};
+/// The noise from --position-noise and --heading-noise, by default the setup's
+/// (experiment::rover_start_noise, diffdrive_start_noise).
+inline experiment::StartNoise start_noise(const Command& c, bool rover) {
+  experiment::StartNoise n = rover ? experiment::rover_start_noise : experiment::diffdrive_start_noise;
   if (c.is_set("position-noise")) n.position = c.real("position-noise");
   if (c.is_set("heading-noise")) n.heading = c.real("heading-noise");
   if (!(n.position >= 0 && n.heading >= 0 && std::isfinite(n.position + n.heading))) {
     c.fail("--position-noise and --heading-noise must be finite and not negative");
   }
   return n;
-}
-
-inline Pose2<double> jittered(const Pose2<double>& q, const StartNoise& noise, Rng& rng) {
-  return {q.x + uniform(rng, -noise.position, noise.position), q.y + uniform(rng, -noise.position, noise.position),
-          wrap_angle(q.theta + uniform(rng, -noise.heading, noise.heading))};
-}
-
-inline nlohmann::json run_json(const sim::PlanRun& run) {
-  nlohmann::json segments = nlohmann::json::array();
-  for (const auto& s : run.segments) {
-    segments.push_back({{"success", s.success},
-                        {"failure", sim::failure_names[std::size_t(s.failure)]},
-                        {"duration", s.duration},
-                        {"end", {s.end.x, s.end.y, s.end.theta}}});
-  }
-  return {{"success", run.success()}, {"duration", run.duration()}, {"segments", segments}};
 }
 
 /// The planning budget from --time (wall-clock seconds, 10 by default) and --iterations: with
@@ -100,24 +76,6 @@ inline std::vector<double> numbers(const Command& c, const std::string& option, 
            " comma-separated numbers, got '" + text + "'");
   }
   return values;
-}
-
-/// The JSON forms of a calibration table and of a binned regression (lmp eval, the experiments).
-inline nlohmann::json calibration_json(const std::vector<CalibrationBin>& table) {
-  nlohmann::json bins = nlohmann::json::array();
-  for (const auto& b : table) {
-    bins.push_back({{"lower", b.lower}, {"upper", b.upper}, {"count", b.count}, {"mean_predicted", b.mean_predicted},
-                    {"observed", b.observed}});
-  }
-  return bins;
-}
-inline nlohmann::json regression_json(const std::vector<RegressionBin>& table) {
-  nlohmann::json bins = nlohmann::json::array();
-  for (const auto& b : table) {
-    bins.push_back({{"lower", b.lower}, {"upper", b.upper}, {"count", b.count}, {"mean_predicted", b.mean_predicted},
-                    {"mean_true", b.mean_true}, {"sd_true", b.sd_true}});
-  }
-  return bins;
 }
 
 /// Where rover plans may go: the map less RoverSetup::map_margin on every side.

@@ -14,6 +14,11 @@
 #include <lmp/error.hpp>
 #include <lmp/eval/metrics.hpp>
 #include <lmp/eval/subpaths.hpp>
+#include <lmp/experiment/door.hpp>
+#include <lmp/experiment/pairs.hpp>
+#include <lmp/experiment/paths.hpp>
+#include <lmp/experiment/report_json.hpp>
+#include <lmp/experiment/start_noise.hpp>
 #include <lmp/io/npy.hpp>
 #include <lmp/io/png.hpp>
 #include <lmp/model/cnn_model.hpp>

@@ -18,26 +18,65 @@ lmp::ControlPlan<lmp::Pose2<double>, lmp::Twist> two_edges() {
   return plan;
 }
 std::string text(const lmp::ControlPlan<lmp::Pose2<double>, lmp::Twist>& plan) {
-  nlohmann::json j = lmp::plan_json(plan, [](const lmp::Pose2<double>& p) { return p; });
-  j["setup"] = "diffdrive";
-  return j.dump();
+  return lmp::plan_json("diffdrive", plan, lmp::pose_fields(), lmp::twist_fields()).dump();
 }
 }  // namespace
 
 TEST_CASE("plan json: what the writer writes, the reader reads back") {
   const auto plan = two_edges();
   const nlohmann::json j = nlohmann::json::parse(text(plan));
+  CHECK(j["setup"] == "diffdrive");
   CHECK(j["success_probability"].get<double>() == doctest::Approx(0.99 * 0.985));
   CHECK(j["stats"].contains("iterations"));
   const lmp::PlanFile file = lmp::parse_plan_json(text(plan), "plan.json");
   CHECK(file.solved);
   CHECK(file.setup == "diffdrive");
+  CHECK(file.state_fields == std::vector<std::string>{"x", "y", "theta"});
+  CHECK(file.control_fields == std::vector<std::string>{"v", "omega"});
   REQUIRE(file.states.size() == 3);
-  CHECK(file.states[2] == plan.states[2]);
+  CHECK(file.states[2] == std::vector<double>{0.15, 0.02, 0.5});
   REQUIRE(file.edges.size() == 2);
   CHECK(file.edges[1].p_success == 0.985);
-  REQUIRE(file.edges[1].control.has_value());
-  CHECK(*file.edges[1].control == plan.controls[1]);
+  CHECK(file.edges[1].control == std::vector<double>{0.08, 0.5});
+  CHECK(j["edges"][1]["omega"] == 0.5);  // controls by name, beside the estimates
+}
+
+namespace {
+// A robot of lmp's users: a state and a control lmp has never seen.
+struct Hop {
+  double x, y, z;
+};
+struct Jump {
+  double dx, dy, height, spin;
+};
+template <class PlanT, class Fields>
+concept WritableWithStatesOnly = requires(const PlanT& plan, const Fields& fields) { lmp::plan_json("x", plan, fields); };
+}  // namespace
+
+TEST_CASE("plan json: any robot's states and controls round-trip through its own fields") {
+  lmp::ControlPlan<Hop, Jump> plan;
+  plan.solved = true;
+  plan.states = {{0, 0, 0.1}, {0.3, 0.1, 0.2}};
+  plan.controls = {{0.3, 0.1, 0.5, -1}};
+  plan.estimates = {{0.9, 1.5}};
+  plan.edge_costs = {0.1};
+  plan.cost = 0.1;
+  const lmp::PlanFields<Hop> hop{{"x", "y", "z"}, [](const Hop& h) { return std::vector<double>{h.x, h.y, h.z}; }};
+  const lmp::PlanFields<Jump> jump{{"dx", "dy", "height", "spin"},
+                                   [](const Jump& u) { return std::vector<double>{u.dx, u.dy, u.height, u.spin}; }};
+  const auto file = lmp::parse_plan_json(lmp::plan_json("hopper", plan, hop, jump).dump(), "hop.json");
+  CHECK(file.setup == "hopper");
+  CHECK(file.state_fields == hop.names);
+  CHECK(file.states[1] == std::vector<double>{0.3, 0.1, 0.2});
+  CHECK(file.control_fields == jump.names);
+  CHECK(file.edges[0].control == std::vector<double>{0.3, 0.1, 0.5, -1});
+  // Fields that do not match the values are a programming error, reported, not written.
+  const lmp::PlanFields<Hop> short_fields{{"x", "y"}, hop.values};
+  CHECK_THROWS_WITH_AS((void)lmp::plan_json("hopper", plan, short_fields, jump), doctest::Contains("3 values for 2 fields"),
+                       lmp::Error);
+  // A control plan written without its controls' fields does not compile (it would lose them).
+  static_assert(!WritableWithStatesOnly<lmp::ControlPlan<Hop, Jump>, lmp::PlanFields<Hop>>);
+  static_assert(WritableWithStatesOnly<lmp::Plan<Hop>, lmp::PlanFields<Hop>>);
 }
 
 TEST_CASE("plan json: malformed files are rejected with a message naming the field") {
@@ -53,12 +92,18 @@ TEST_CASE("plan json: malformed files are rejected with a message naming the fie
   auto j = good;
   j.erase("states");
   rejects(j, "missing \"states\"");
-  j = good, j["setup"] = "tank";
-  rejects(j, "\"setup\" must be");
+  j = good, j["setup"] = 7;
+  rejects(j, "\"setup\" must name the robot");
+  j = good, j.erase("state_fields");
+  rejects(j, "missing \"state_fields\"");
+  j = good, j["state_fields"] = {"x", "x", "theta"};
+  rejects(j, "\"state_fields\" must be a list of distinct names");
+  j = good, j["control_fields"] = {"v", "cost"};
+  rejects(j, "a control field cannot be named cost");
   j = good, j["solved"] = 1;
   rejects(j, "\"solved\" must be true or false");
   j = good, j["states"][1] = {1, 2};
-  rejects(j, "states[1]: expected [x, y, theta]");
+  rejects(j, "states[1]: expected [x, y, theta]");  // named by the file's state_fields
   j = good, j["states"][0][2] = "north";
   rejects(j, "states[0]: expected a number");
   j = good, j["states"].erase(2);
@@ -69,8 +114,6 @@ TEST_CASE("plan json: malformed files are rejected with a message naming the fie
   rejects(j, "edges[1]: missing \"duration\"");
   j = good, j["edges"][1].erase("omega");
   rejects(j, "edges[1]: missing \"omega\"");
-  j = good, j["edges"][0].erase("v"), j["edges"][0].erase("omega");
-  rejects(j, "edges[0]: a diffdrive edge needs its control");
   // A number too large for a double is no valid JSON number.
   j = good, j["edges"][0]["v"] = 12345;
   std::string huge = j.dump();

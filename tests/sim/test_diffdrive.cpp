@@ -83,7 +83,7 @@ TEST_CASE("diffdrive execution: a plan's controls run until the first contact, w
     CHECK(run.segments[std::size_t(k)].end.x == doctest::Approx(q.x + 0.08 * (k + 1)));
   }
   CHECK_FALSE(run.segments[3].success);
-  CHECK(run.segments[3].failure == lmp::sim::Failure::contact);
+  CHECK(run.segments[3].failure == int(lmp::sim::Failure::contact));
   CHECK(run.segments[3].duration == doctest::Approx(0.8125).epsilon(0.02));
   CHECK_FALSE(run.success());
   CHECK(run.duration() == doctest::Approx(3.8125).epsilon(0.01));

@@ -181,6 +181,12 @@ cp "$dir/run.json" "$dir/keep-run.json"
 "$lmp_python" -c 'import json,sys; p=json.load(open(sys.argv[1])); p["solved"]=False; json.dump(p,open(sys.argv[2],"w"))' \
   "$dir/dd.json" "$dir/unsolved.json"
 expect_error "execute: a plan without a path" "holds no path to run" execute_dd --plan "$dir/unsolved.json"
+"$lmp_python" -c 'import json,sys; p=json.load(open(sys.argv[1])); p["setup"]="hopper"; json.dump(p,open(sys.argv[2],"w"))' \
+  "$dir/dd.json" "$dir/hopper.json"
+expect_error "execute: another robot's plan" "is a plan of the hopper robot" execute_dd --plan "$dir/hopper.json"
+"$lmp_python" -c 'import json,sys; p=json.load(open(sys.argv[1])); del p["control_fields"]; json.dump(p,open(sys.argv[2],"w"))' \
+  "$dir/dd.json" "$dir/no-controls.json"
+expect_error "execute: a diffdrive plan without controls" "needs its controls v, omega" execute_dd --plan "$dir/no-controls.json"
 expect_success "terrain small.npy" "$lmp" terrain --family bumps --size 0.2 --cells 32 --max-height 0.02 --out "$dir/small.npy"
 expect_error "execute: a plan off the map" "was it made on another map" execute_dd --map "$dir/small.npy"
 expect_error "execute: zero runs" "--runs must be in [1, " execute_dd --runs 0

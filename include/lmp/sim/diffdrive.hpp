@@ -11,6 +11,7 @@
 #include <lmp/error.hpp>
 #include <lmp/random.hpp>
 #include <lmp/sim/execution.hpp>
+#include <lmp/sim/failure.hpp>
 #include <lmp/space/unicycle.hpp>
 #include <lmp/terrain/heightmap.hpp>
 
@@ -187,11 +188,11 @@ inline PlanRun execute_controls(const DiffDriveSimulator& simulator, const Pose2
   Pose2<double> q = start;
   for (const Twist& u : controls) {
     if (simulator.collides(q)) {
-      run.segments.push_back({false, Failure::contact, 0, q});
+      run.segments.push_back({false, int(Failure::contact), 0, q});
       break;
     }
     const MotionOutcome o = simulator.simulate(q, u, duration);
-    run.segments.push_back({o.success, o.success ? Failure::none : Failure::contact, o.contact_time, o.end});
+    run.segments.push_back({o.success, int(o.success ? Failure::none : Failure::contact), o.contact_time, o.end});
     if (!o.success) break;
     q = o.end;
   }

@@ -4,7 +4,6 @@
 
 #include <vector>
 
-#include <lmp/sim/failure.hpp>
 #include <lmp/space/se2.hpp>
 
 namespace lmp::sim {
@@ -12,7 +11,7 @@ namespace lmp::sim {
 /// What happened to one motion of a plan when it ran in a simulator.
 struct SegmentRun {
   bool success = false;
-  Failure failure = Failure::none;
+  int failure = 0;  ///< why it failed: a number of the robot's failure names (sim::Failure for lmp's)
   double duration = 0;  ///< seconds (the rover's measured time; the diffdrive's until contact)
   Pose2<double> end;    ///< the pose it ended at
 };

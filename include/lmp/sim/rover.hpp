@@ -17,6 +17,7 @@
 
 #include <lmp/error.hpp>
 #include <lmp/sim/execution.hpp>
+#include <lmp/sim/failure.hpp>
 #include <lmp/space/se2.hpp>
 #include <lmp/terrain/heightmap.hpp>
 
@@ -197,7 +198,7 @@ inline PlanRun execute_waypoints(RoverSimulator& simulator, const std::vector<Po
   simulator.settle(states.front());
   for (std::size_t k = 1; k < states.size(); ++k) {
     const RoverOutcome o = simulator.drive_to(states[k].position());
-    run.segments.push_back({o.success, o.failure, o.duration, o.end});
+    run.segments.push_back({o.success, int(o.failure), o.duration, o.end});
     if (!o.success) break;
   }
   return run;
