@@ -17,3 +17,13 @@ lmp_add_example(sst_diffdrive 03_sst_diffdrive "^path of [0-9]+ controls: succes
                 600 ${lmp_models}/diffdrive.safetensors 10000)
 lmp_add_example(rrt_star_rover 04_rrt_star_rover "^path of [0-9]+ motions: success probability 0\\.[0-9]+"
                 600 ${lmp_models}/rover.safetensors 1000)
+# A robot defined entirely in the example: collects, trains, plans, writes its plan file and runs
+# an experiment. Its dataset goes to a fresh directory each run.
+lmp_add_example(custom_robot 05_custom_robot "^experiment: [0-9]+ of 16 pairs solved"
+                ${CMAKE_CURRENT_BINARY_DIR}/custom_robot 12000 10000)
+if(LMP_BUILD_TESTS)
+  add_test(NAME "examples: custom_robot, fresh directory"
+           COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_CURRENT_BINARY_DIR}/custom_robot)
+  set_tests_properties("examples: custom_robot, fresh directory" PROPERTIES FIXTURES_SETUP custom_robot_dir)
+  set_tests_properties("examples: custom_robot" PROPERTIES FIXTURES_REQUIRED custom_robot_dir)
+endif()

@@ -13,6 +13,7 @@
 
 #include <lmp/data/collect.hpp>
 #include <lmp/robots/diffdrive_collection.hpp>
+#include <lmp/robots/rover.hpp>
 #ifdef LMP_HAVE_MUJOCO
 #include <lmp/robots/rover_collection.hpp>
 #endif

@@ -147,6 +147,7 @@ int run_execute(const Command& c) {
 
 namespace {
 
+#ifdef LMP_HAVE_MUJOCO
 // The mask from --mask, within the rover's margin.
 experiment::Mask read_mask(const Command& c, const Heightmap& map) {
   const experiment::Mask inside = experiment::inside_margin(map, RoverSetup::map_margin);
@@ -172,7 +173,6 @@ nlohmann::json write_report(const std::vector<experiment::PathTrial>& trials, co
   return j;
 }
 
-#ifdef LMP_HAVE_MUJOCO
 // Plans from start to goal with `model` (RRT*, survival risk, the rover's tau and range) and,
 // when it finds a path, drives it in the simulator from a start moved by `noise`.
 template <class Model>

@@ -68,8 +68,8 @@ inline std::vector<std::string> columns(std::size_t motion_values) {
 struct Manifest {
   std::string setup;  ///< the robot's name (RobotSetup::name)
   std::size_t motion_values = 2;  ///< numbers per recorded motion
-  std::string motion_meaning;     ///< what they are, for readers of the files
-  std::string regression_meaning;
+  std::string motion_meaning{};    ///< what they are, for readers of the files
+  std::string regression_meaning{};
   std::vector<std::string> failure_reasons{"none"};
   std::uint64_t seed = 0;
   std::size_t motions = 0;            ///< in the whole dataset

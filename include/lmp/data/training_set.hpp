@@ -104,8 +104,8 @@ struct FitOptions {
   std::uint64_t seed = 0;
   int threads = 1;
   int patience = 4;  ///< epochs without a better validation loss before stopping early
-  std::optional<double> regression_weight;  ///< of the squared error in the loss; default: the setup's
-  std::optional<bool> mirror;  ///< add the mirrored training motions; default: if the setup is mirror-symmetric
+  std::optional<double> regression_weight{};  ///< of the squared error in the loss; default: the setup's
+  std::optional<bool> mirror{};  ///< add the mirrored training motions; default: if the setup is mirror-symmetric
 };
 
 /// What one epoch did.
