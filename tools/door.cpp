@@ -74,19 +74,12 @@ int run_door(const Command& c) {
     Sst<Setup::System, Setup::Model, EdgeCount> sst(system, model, {},
                                                     {.tau = Setup::tau, .seed = seed + i, .budget = budget});
     const auto plan = sst.solve({start[0], start[1], start[2]}, {{goal[0], goal[1], 0}, Setup::goal_tolerance});
-    experiment::DoorTrial& t = trials[i];
-    t.solved = plan.solved;
-    if (!plan.solved) return;
-    t.predicted = plan.success_probability();
-    t.states = plan.states;
-    t.left_offset = experiment::left_offset_at_door(plan.states, {door[0], door[1]});
-    t.runs = runs;
-    for (std::size_t r = 0; r < runs; ++r) {
+    trials[i] = experiment::door_trial(plan, {door[0], door[1]}, runs, [&](std::size_t r) {
       Rng rng(derive_seed(seed, i * runs + r));
-      t.successes += sim::execute_controls(simulator, experiment::jittered(plan.states.front(), noise, rng),
-                                           plan.controls, UnicycleLimits{}.duration)
-                         .success();
-    }
+      return sim::execute_controls(simulator, experiment::jittered(plan.states.front(), noise, rng), plan.controls,
+                                   UnicycleLimits{}.duration)
+          .success();
+    });
   }, [&](std::size_t) { bar.add(1); });
   bar.finish();
 

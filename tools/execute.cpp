@@ -182,16 +182,11 @@ experiment::PathTrial plan_and_run(const Model& model, const Heightmap& map, sim
   using Setup = RoverSetup;
   RrtStar<Setup::Space, Model, SurvivalRisk> planner(Setup::Space(rover_planning_box(map)), model, {},
       {.range = Setup::range, .tau = Setup::tau, .seed = seed, .budget = budget});
-  const auto plan = planner.solve(start, {goal, Setup::goal_tolerance});
-  experiment::PathTrial t;
-  t.solved = plan.solved;
-  if (!plan.solved) return t;
-  t.path = plan.states;
-  for (const auto& e : plan.estimates) t.predicted_success.push_back(e.success), t.predicted_duration.push_back(e.duration);
-  std::vector<Pose2<double>> states;
-  for (const auto& p : plan.states) states.push_back({p.x(), p.y(), heading});
-  t.run = run_rover(simulator, states, experiment::rover_start_noise, noise);
-  return t;
+  return experiment::path_trial(planner.solve(start, {goal, Setup::goal_tolerance}), [&](const auto& plan) {
+    std::vector<Pose2<double>> states;
+    for (const auto& p : plan.states) states.push_back({p.x(), p.y(), heading});
+    return run_rover(simulator, states, experiment::rover_start_noise, noise);
+  });
 }
 #endif
 

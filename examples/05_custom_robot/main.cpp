@@ -296,13 +296,8 @@ int main(int argc, char** argv) try {
   std::vector<lmp::experiment::PathTrial> trials(pairs.size());
   lmp::parallel_for(pairs.size(), threads, [&](std::size_t i) {
     const auto& [start, goal] = pairs[i];
-    const auto p = plan_between({start.x(), start.y(), 0}, goal, 10 + i);
-    auto& t = trials[i];
-    t.solved = p.solved;
-    if (!p.solved) return;
-    for (const auto& q : p.states) t.path.push_back(q.position());
-    for (const auto& e : p.estimates) t.predicted_success.push_back(e.success), t.predicted_duration.push_back(e.duration);
-    t.run = simulator.run(p.states);
+    trials[i] = lmp::experiment::path_trial(plan_between({start.x(), start.y(), 0}, goal, 10 + i),
+                                            [&](const auto& p) { return simulator.run(p.states); });
   });
   const auto report = lmp::experiment::analyse(trials);
   double predicted = 0;

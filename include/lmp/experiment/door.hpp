@@ -41,6 +41,21 @@ inline std::optional<double> left_offset_at_door(const std::vector<Pose2<double>
   return std::nullopt;
 }
 
+/// The trial of a plan through the door at `door` (its centre): `runs` executions, run k by
+/// `run_once(k)` (true if it succeeded), if the plan is solved.
+template <class PlanT, class RunOnce>
+DoorTrial door_trial(const PlanT& plan, const Eigen::Vector2d& door, std::size_t runs, RunOnce run_once) {
+  DoorTrial t;
+  t.solved = plan.solved;
+  if (!plan.solved) return t;
+  t.predicted = plan.success_probability();
+  t.states = plan.states;
+  t.left_offset = left_offset_at_door(plan.states, door);
+  t.runs = runs;
+  for (std::size_t k = 0; k < runs; ++k) t.successes += run_once(k);
+  return t;
+}
+
 /// The door experiment's figures over its trials.
 struct DoorReport {
   std::size_t plans = 0, solved = 0;

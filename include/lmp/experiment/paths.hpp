@@ -29,6 +29,30 @@ struct PathTrial {
   sim::PlanRun run;
 };
 
+/// The position of a state, for pictures: the state itself for points of the plane, else its
+/// position().
+template <class State>
+Eigen::Vector2d planar_position(const State& q) {
+  if constexpr (requires { q.position(); }) {
+    return q.position();
+  } else {
+    return Eigen::Vector2d(q);
+  }
+}
+
+/// The trial of `plan`: its positions and predictions and, if it is solved, `run(plan)` (a
+/// sim::PlanRun: the plan executed in a simulator or on the robot).
+template <class PlanT, class Run>
+PathTrial path_trial(const PlanT& plan, Run run) {
+  PathTrial t;
+  t.solved = plan.solved;
+  if (!plan.solved) return t;
+  for (const auto& q : plan.states) t.path.push_back(planar_position(q));
+  for (const auto& e : plan.estimates) t.predicted_success.push_back(e.success), t.predicted_duration.push_back(e.duration);
+  t.run = run(plan);
+  return t;
+}
+
 /// Counts and AUC of one row of Table I.
 struct TableRow {
   std::size_t count = 0, successes = 0;
