@@ -10,7 +10,9 @@ Train in PyTorch, then bring the weights to lmp:
     # lmp predict --weights diffdrive.safetensors --patches P.npy --inputs U.npy --out Y.npy
 
 forward(patch [N, S, S], motion [N, 2]) returns (success logits [N, 2], regression [N, 1]);
-softmax(logits)[:, 0] is the success probability. Patches follow lmp's convention: row 0 ahead
+softmax(logits)[:, 0] is the success probability. The head sees motion * net.motion_scale (ones:
+the published convention, v in m/s, omega in rad/s), which save_safetensors writes into the
+file's metadata as lmp reads it. Patches follow lmp's convention: row 0 ahead
 of the robot, the last column on its right.
 """
 import json
@@ -59,9 +61,10 @@ class LocalMotionNet(nn.Module):
         self.patch_size = patch_size
         self.trunk = trunk
         self.head = Head(64)
+        self.motion_scale = torch.ones(2)  # not a parameter: metadata of the weight file
 
     def forward(self, patch, motion):
-        return self.head(self.trunk(patch), motion)
+        return self.head(self.trunk(patch), motion * self.motion_scale)
 
 
 def DiffDriveNet():
@@ -77,7 +80,8 @@ def RoverNet():
 def save_safetensors(net, path):
     """Writes the state_dict as F32 safetensors with lmp's metadata."""
     tensors = {k: v.detach().to(torch.float32).contiguous().numpy() for k, v in net.state_dict().items()}
-    header, offset = {"__metadata__": {"architecture": net.architecture}}, 0
+    scale = ",".join(repr(float(v)) for v in net.motion_scale)
+    header, offset = {"__metadata__": {"architecture": net.architecture, "motion_scale": scale}}, 0
     for name, array in tensors.items():
         header[name] = {"dtype": "F32", "shape": list(array.shape), "data_offsets": [offset, offset + array.nbytes]}
         offset += array.nbytes

@@ -74,6 +74,14 @@ if(TARGET lmp_cli)
   # lmp predict against PyTorch (Debian python3-torch, installed by scripts/setup).
   add_test(NAME "nn: agreement with PyTorch"
            COMMAND ${LMP_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/nn/torch_agreement.py $<TARGET_FILE:lmp_cli>)
+  # The authors' published Keras model (beside the project, in ../shared: its repository states
+  # no license, so lmp does not ship it), converted by python/keras_to_lmp.py (python3-h5py).
+  set(LMP_PUBLISHED_MODEL ${PROJECT_SOURCE_DIR}/../shared/paper/models/thymio.h5 CACHE FILEPATH
+      "The published Thymio Keras model, for the conversion test")
+  add_test(NAME "nn: the published Keras model converts exactly"
+           COMMAND ${LMP_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/nn/keras_conversion.py $<TARGET_FILE:lmp_cli>
+                   ${LMP_PUBLISHED_MODEL})
+  set_tests_properties("nn: the published Keras model converts exactly" PROPERTIES SKIP_RETURN_CODE ${LMP_SKIP_RETURN_CODE})
 endif()
 
 # Packaging: a consumer finds an installed lmp with find_package, another adds the source tree.

@@ -116,7 +116,7 @@ Command predict_command() {
                        "The architecture (DiffDriveNet or RoverNet) comes from the weight file.");
   c.required("weights", "W.safetensors", "network weights")
       .required("patches", "P.npy", "float32 [N, S, S] robot-centred patches (S = 80 or 100)")
-      .required("inputs", "U.npy", "float32 [N, 2] motions: (v, omega) or target (x, y)")
+      .required("inputs", "U.npy", "float32 [N, 2] motions: (v m/s, omega rad/s) or target (x, y) m; the weights' motion_scale applies")
       .required("out", "Y.npy", "float32 [N, 2] output: (success probability, regression)");
   return c;
 }

@@ -92,7 +92,7 @@ TEST_CASE("rover model: the 0.15-0.5 m range rule, and batched estimates equal s
   }
 }
 
-TEST_CASE("diffdrive model: raw-height patch at the pose, controls encoded as (v / 0.08, omega)") {
+TEST_CASE("diffdrive model: raw-height patch at the pose, controls as (v, omega) times the weights' motion scale") {
   using Net = lmp::DiffDriveSetup::Net;
   const auto map = terrain();
   const auto net = network<Net>(3);
@@ -102,9 +102,22 @@ TEST_CASE("diffdrive model: raw-height patch at the pose, controls encoded as (v
   typename Net::Workspace ws;
   const auto f = model.features(q);
   check_same_features(f, net->features(patch.data(), ws));
+  // The published convention (scale 1): the head sees v in m/s and omega in rad/s.
+  const auto head_sees = [&](const Net& n, float v, float omega) {
+    typename Net::Workspace w;
+    return n.evaluate(patch.data(), typename Net::Motion(v, omega), w).success;
+  };
+  auto unscaled = std::make_shared<Net>(*net);
+  unscaled->set_motion_scale(Net::Motion::Ones());
+  const lmp::DiffDriveSetup::Model published(unscaled, map, lmp::DiffDriveSetup::geometry);
+  // lmp's training convention (scale 12.5, 1): the same head sees v / 0.08.
+  auto scaled = std::make_shared<Net>(*net);
+  scaled->set_motion_scale(Net::Motion(12.5f, 1.0f));
+  const lmp::DiffDriveSetup::Model trained(scaled, map, lmp::DiffDriveSetup::geometry);
   for (const lmp::Twist u : {lmp::Twist{0.08, 0.3}, lmp::Twist{-0.08, -0.5}}) {
-    const auto expected = net->evaluate(patch.data(), typename Net::Motion(float(u.v / 0.08), float(u.omega)), ws);
-    CHECK(model.estimate(f, q, u).success == doctest::Approx(expected.success).epsilon(1e-4));
+    CHECK(published.estimate(f, q, u).success == doctest::Approx(head_sees(*unscaled, float(u.v), float(u.omega))).epsilon(1e-4));
+    CHECK(trained.estimate(f, q, u).success ==
+          doctest::Approx(head_sees(*unscaled, float(u.v / 0.08), float(u.omega))).epsilon(1e-4));
   }
   CHECK_FALSE(model.in_range(q, {0.08, 0.6}));
   CHECK(model.estimate(f, q, {0.2, 0}).success == 0.0);

@@ -143,6 +143,36 @@ TEST_CASE_TEMPLATE("local-motion nets: saved and reloaded weights predict identi
   const auto file = nn::read_safetensors(dir / "w.safetensors");
   CHECK(file.metadata.at("architecture") == std::string(Net::Arch::name));
   CHECK(file.metadata.at("dataset") == "unit test");
+  CHECK(file.metadata.at("motion_scale") == "1,1");
+}
+
+TEST_CASE("weights: the motion scale travels with the weights; the head sees the scaled motion") {
+  using Net = nn::DiffDriveNet<float>;
+  lmp::test::TempDir dir;
+  Net net;
+  randomise(net, 12);
+  net.set_motion_scale({12.5f, -0.3f});
+  nn::save_weights(net, dir / "w.safetensors");
+  CHECK(nn::read_safetensors(dir / "w.safetensors").metadata.at("motion_scale") == "12.5,-0.3");
+  Net back;
+  nn::load_weights(back, dir / "w.safetensors");
+  CHECK(back.motion_scale() == net.motion_scale());
+  // Oracle: the same weights with scale 1 fed the scaled motion by hand.
+  Net plain = back;
+  plain.set_motion_scale(Net::Motion::Ones());
+  typename Net::Workspace ws;
+  const auto patch = random_patch<float>(Net::patch_size, 13);
+  const Net::Motion m(0.08f, 0.4f), scaled(0.08f * 12.5f, 0.4f * -0.3f);
+  CHECK(back.evaluate(patch.data(), m, ws).success == doctest::Approx(plain.evaluate(patch.data(), scaled, ws).success));
+  std::vector<nn::Estimate<float>> batch(1);
+  const std::vector<Net::Motion> motions{m};
+  back.head(back.features(patch.data(), ws), motions, batch);
+  CHECK(batch[0].success == doctest::Approx(plain.evaluate(patch.data(), scaled, ws).success));
+  const auto raw = back.forward(patch.data(), m, ws, nn::Mode{});
+  const auto expected = plain.forward(patch.data(), scaled, ws, nn::Mode{});
+  CHECK(raw[2] == doctest::Approx(expected[2]));
+  CHECK_THROWS_AS(net.set_motion_scale({0.0f, 1.0f}), lmp::Error);
+  CHECK_THROWS_AS(net.set_motion_scale({NAN, 1.0f}), lmp::Error);
 }
 
 TEST_CASE("weights: bad files are rejected with a message naming the tensor; the net is unchanged") {
@@ -182,6 +212,13 @@ TEST_CASE("weights: bad files are rejected with a message naming the tensor; the
       {"a wrong architecture", with_header([](auto& h) { h["__metadata__"]["architecture"] = "RoverNet"; }),
        "architecture 'RoverNet'"},
       {"no architecture", with_header([](auto& h) { h.erase("__metadata__"); }), "architecture ''"},
+      {"a motion scale of one factor", with_header([](auto& h) { h["__metadata__"]["motion_scale"] = "12.5"; }),
+       "motion_scale '12.5' must be 2 finite, non-zero factors"},
+      {"a motion scale of three factors", with_header([](auto& h) { h["__metadata__"]["motion_scale"] = "1,2,3"; }),
+       "motion_scale '1,2,3'"},
+      {"a zero motion scale", with_header([](auto& h) { h["__metadata__"]["motion_scale"] = "0,1"; }), "motion_scale '0,1'"},
+      {"a motion scale of words", with_header([](auto& h) { h["__metadata__"]["motion_scale"] = "v,omega"; }),
+       "motion_scale 'v,omega'"},
       {"offsets past the end", with_header([](auto& h) { h["head.fc1.bias"]["data_offsets"] = {0, 1 << 30}; }),
        "head.fc1.bias"},
       {"a truncated file", good.substr(0, good.size() - 10), "truncated"},

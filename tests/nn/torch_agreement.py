@@ -27,6 +27,8 @@ with tempfile.TemporaryDirectory() as tmp:
         with torch.no_grad():
             for p in net.parameters():
                 p.mul_(gain)
+        if net.architecture == "DiffDriveNet":  # lmp's training convention: v / 0.08, from the metadata
+            net.motion_scale = torch.tensor([12.5, 1.0])
         weights = os.path.join(tmp, net.architecture + ".safetensors")
         lmp_nets.save_safetensors(net, weights)
         for n in (1, 7, 64):

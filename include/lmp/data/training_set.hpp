@@ -156,6 +156,7 @@ void start_regression_at_mean(typename Setup::Net& net, const TrainingSet<Setup>
 /// Trains `net` from He initialisation on the training terrains with Adam, shuffling every
 /// epoch, and keeps the parameters of the epoch with the lowest validation loss (early stopping
 /// after `patience` epochs without improvement). Deterministic for a seed and thread count.
+/// The network's motion scale becomes the setup's `training_motion_scale`, if it has one.
 /// `on_batch(done, total)` and `on_epoch(report)` report progress.
 template <RobotSetup Setup>
 std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>& set, const FitOptions& o,
@@ -173,6 +174,11 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
   if (train.empty() || validation.empty()) throw Error("training: the dataset needs train and validation terrains");
 
   nn::initialise(net, o.seed);
+  if constexpr (requires { Setup::training_motion_scale; }) {  // inputs of order 1 train better
+    typename Setup::Net::Motion scale;
+    for (int k = 0; k < scale.size(); ++k) scale[k] = typename Setup::Net::Scalar(Setup::training_motion_scale[std::size_t(k)]);
+    net.set_motion_scale(scale);
+  }
   start_regression_at_mean(net, set, train);
   if constexpr (Setup::mirror_symmetric) {
     if (o.mirror.value_or(true)) {

@@ -34,8 +34,9 @@ struct FixedHeadingTargets {
 };
 
 /// Motions as unicycle controls held for a fixed time (the differential-drive setup, Sec. V-B),
-/// encoded as (v / speed, omega) so that both inputs lie in [-1, 1]. Controls beyond the
-/// limits the data was collected with are infeasible.
+/// encoded as (v in m/s, omega in rad/s), the published network's inputs; what the weights
+/// make of them is theirs (nn::LocalMotionNet::motion_scale, from the weight file). Controls
+/// beyond the limits the data was collected with are infeasible.
 struct UnicycleControls {
   using State = Pose2<double>;
   using Motion = Twist;
@@ -45,7 +46,7 @@ struct UnicycleControls {
   [[nodiscard]] bool in_range(const State&, const Motion& u) const {
     return std::abs(u.v) <= limits.speed * (1 + 1e-12) && std::abs(u.omega) <= limits.max_turn_rate * (1 + 1e-12);
   }
-  [[nodiscard]] Eigen::Vector2d encode(const State&, const Motion& u) const { return {u.v / limits.speed, u.omega}; }
+  [[nodiscard]] Eigen::Vector2d encode(const State&, const Motion& u) const { return {u.v, u.omega}; }
 };
 
 }  // namespace lmp

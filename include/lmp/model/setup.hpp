@@ -31,6 +31,10 @@ namespace lmp {
 /// - `mirror_symmetric`: whether the robot meets the mirror image of a terrain as it meets the
 ///   terrain (then `mirror` maps a network motion to its mirror image, and training may add
 ///   mirrored motions).
+///
+/// Optional: `training` (TrainingDefaults) and `training_motion_scale` (the factors by which
+/// training scales the motion inputs, written into the weight file; see
+/// nn::LocalMotionNet::motion_scale).
 template <class S>
 concept RobotSetup = requires(std::span<const double> recorded) {
   requires PatchNetwork<typename S::Net>;

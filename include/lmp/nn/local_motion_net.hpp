@@ -82,6 +82,19 @@ class LocalMotionNet {
   [[nodiscard]] std::span<T> parameters() { return parameters_; }
   [[nodiscard]] std::span<const T> parameters() const { return parameters_; }
 
+  /// What the motion inputs mean to these weights: the head sees scale[k] * m[k] for a motion m
+  /// in the setup's units (the diffdrive's v in m/s and omega in rad/s, the rover's target in
+  /// metres). Ones, the published convention, unless the weight file says otherwise (its
+  /// "motion_scale" metadata: lmp trains the diffdrive on v / 0.08, of the order of omega).
+  [[nodiscard]] const Motion& motion_scale() const { return motion_scale_; }
+  /// \throws lmp::Error unless every factor is finite and not zero.
+  void set_motion_scale(const Motion& scale) {
+    if (!scale.allFinite() || (scale.array() == T(0)).any()) {
+      throw Error(std::string(Arch::name) + ": motion scale factors must be finite and not zero");
+    }
+    motion_scale_ = scale;
+  }
+
   /// The trunk's output for a patch of patch_size^2 values, row-major (lmp::Patch layout).
   Features features(const T* patch, Workspace& ws) const {
     Trunk::forward(parameters_.data(), patch, ws.trunk);
@@ -93,7 +106,7 @@ class LocalMotionNet {
     const HeadWeights h(parameters_.data() + trunk_parameters);
     Eigen::Matrix<T, hidden1, 1> z1 = h.b1;
     z1.noalias() += h.w1.template leftCols<feature_size>() * f;
-    z1.noalias() += h.w1.template rightCols<motion_size>() * m;
+    z1.noalias() += h.w1.template rightCols<motion_size>() * m.cwiseProduct(motion_scale_);
     Eigen::Matrix<T, hidden2, 1> z2 = h.b2;
     z2.noalias() += h.w2 * z1.cwiseMax(T(0));
     Eigen::Matrix<T, 3, 1> out = h.b3;
@@ -120,7 +133,7 @@ class LocalMotionNet {
     Eigen::Matrix<T, 3, block> o;
     for (std::size_t start = 0; start < motions.size(); start += block) {
       const std::size_t n = std::min<std::size_t>(block, motions.size() - start);
-      for (std::size_t k = 0; k < n; ++k) m.col(Eigen::Index(k)) = motions[start + k];
+      for (std::size_t k = 0; k < n; ++k) m.col(Eigen::Index(k)) = motions[start + k].cwiseProduct(motion_scale_);
       for (std::size_t k = n; k < std::size_t(block); ++k) m.col(Eigen::Index(k)).setZero();
       z1.noalias() = w1m * m;
       z1 = (z1.colwise() + base).cwiseMax(T(0));
@@ -143,7 +156,8 @@ class LocalMotionNet {
   Eigen::Matrix<T, 3, 1> forward(const T* patch, const Motion& m, Workspace& ws, Mode mode) const {
     Trunk::forward(parameters_.data(), patch, ws.trunk, mode);
     std::copy(ws.trunk.output(), ws.trunk.output() + feature_size, ws.head_input.begin());
-    std::copy(m.data(), m.data() + motion_size, ws.head_input.begin() + feature_size);
+    const Motion scaled = m.cwiseProduct(motion_scale_);
+    std::copy(scaled.data(), scaled.data() + motion_size, ws.head_input.begin() + feature_size);
     Head::forward(parameters_.data() + trunk_parameters, ws.head_input.data(), ws.head, mode);
     return Eigen::Map<const Eigen::Matrix<T, 3, 1>>(ws.head.output());
   }
@@ -212,6 +226,7 @@ class LocalMotionNet {
   };
 
   std::vector<T> parameters_;
+  Motion motion_scale_ = Motion::Ones();
 };
 
 }  // namespace lmp::nn

@@ -2,6 +2,8 @@
 // Copyright (c) 2026 the lmp authors
 #pragma once
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -29,9 +31,47 @@ inline std::string architecture_of(const Safetensors& file) {
   return it == file.metadata.end() ? std::string() : it->second;
 }
 
-/// Sets the network's parameters from a parsed weight file; the network is unchanged on error.
+/// The motion scale a weight file declares ("motion_scale": comma-separated factors, one per
+/// motion input; see LocalMotionNet::motion_scale), or ones (the published convention) if none.
+/// \throws lmp::Error if it is malformed.
+template <class Arch, class T>
+typename LocalMotionNet<Arch, T>::Motion motion_scale_of(const Safetensors& file, const std::string& name) {
+  using Motion = typename LocalMotionNet<Arch, T>::Motion;
+  const auto it = file.metadata.find("motion_scale");
+  if (it == file.metadata.end()) return Motion::Ones();
+  Motion scale;
+  const std::string& text = it->second;
+  std::size_t begin = 0;
+  for (int k = 0; k < Arch::motion_size; ++k) {
+    const std::size_t end = std::min(text.find(',', begin), text.size());
+    double v = 0;
+    const auto [ptr, ec] = std::from_chars(text.data() + begin, text.data() + end, v);
+    if (ec != std::errc() || ptr != text.data() + end || !std::isfinite(v) || v == 0 || (k + 1 < Arch::motion_size) != (end < text.size())) {
+      throw Error(name + ": metadata motion_scale '" + text + "' must be " + std::to_string(Arch::motion_size) +
+                  " finite, non-zero factors separated by commas");
+    }
+    scale[k] = T(v);
+    begin = end + 1;
+  }
+  return scale;
+}
+
+/// The motion scale as metadata text: shortest round-trip decimals.
+template <class Motion>
+std::string motion_scale_text(const Motion& scale) {
+  std::string text;
+  for (Eigen::Index k = 0; k < scale.size(); ++k) {
+    char b[32];
+    const auto [end, ec] = std::to_chars(b, b + sizeof b, scale[k]);
+    text += (k ? "," : "") + std::string(b, end);
+  }
+  return text;
+}
+
+/// Sets the network's parameters and motion scale from a parsed weight file; the network is
+/// unchanged on error.
 /// \throws lmp::Error naming the tensor: missing, unexpected, another dtype, a wrong shape, a
-/// non-finite value; or a wrong architecture name.
+/// non-finite value; or a wrong architecture name or motion scale.
 template <class Arch, class T>
 void load_weights(LocalMotionNet<Arch, T>& net, const Safetensors& file, const std::string& name) {
   const std::string architecture = architecture_of(file);
@@ -59,7 +99,9 @@ void load_weights(LocalMotionNet<Arch, T>& net, const Safetensors& file, const s
       parameters[specs[i].offset + k] = T(values[k]);
     }
   }
+  const auto scale = motion_scale_of<Arch, T>(file, name);
   std::copy(parameters.begin(), parameters.end(), net.parameters().begin());
+  net.set_motion_scale(scale);
 }
 
 /// Loads a network's weights from a .safetensors file.
@@ -69,7 +111,7 @@ void load_weights(LocalMotionNet<Arch, T>& net, const std::filesystem::path& pat
 }
 
 /// The bytes of the network's weight file: PyTorch names and layouts, metadata with the
-/// architecture and any extra entries.
+/// architecture, the motion scale and any extra entries.
 template <class Arch, class T>
 std::string encode_weights(const LocalMotionNet<Arch, T>& net, std::map<std::string, std::string> metadata = {}) {
   std::vector<std::string> names;
@@ -82,6 +124,7 @@ std::string encode_weights(const LocalMotionNet<Arch, T>& net, std::map<std::str
     tensors.push_back({names[i], specs[i].shape, std::span<const float>(values).subspan(specs[i].offset, count)});
   }
   metadata["architecture"] = std::string(Arch::name);
+  metadata["motion_scale"] = motion_scale_text(net.motion_scale());
   return encode_safetensors(tensors, metadata);
 }
 

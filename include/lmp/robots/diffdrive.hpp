@@ -44,6 +44,9 @@ struct DiffDriveSetup {
   static Net::Motion network_motion(std::span<const double> control) {
     return UnicycleControls{}.encode({}, Twist{control[0], control[1]}).cast<float>();
   }
+  /// lmp trains on v / 0.08 m/s, of the order of omega, and writes that into the weight file's
+  /// metadata (nn::LocalMotionNet::motion_scale); the published model takes v as it is.
+  static constexpr std::array<double, 2> training_motion_scale{1 / 0.08, 1.0};
   // Distances in metres, as the paper: regression and cross-entropy weigh 1:1 (the default).
 };
 
