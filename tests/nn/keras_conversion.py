@@ -137,5 +137,22 @@ with tempfile.TemporaryDirectory() as tmp:
         f.attrs["model_config"] = "{}"
     rejects(no_weights, "not a Keras model file")
 
+    # With its controls fed as it takes them (v in m/s), the published model plans the door
+    # through the opening: every state within the wall's band (y 2.19-2.81 m) lies in the
+    # opening (x 2.28-2.72 m). Fed v / 0.08, as lmp once did, it planned through the wall.
+    maps = os.path.join(os.path.dirname(__file__), "..", "..", "maps")
+    plan = os.path.join(tmp, "plan.json")
+    r = subprocess.run([lmp, "plan", "--setup", "diffdrive", "--map", os.path.join(maps, "door.png"), "--resolution",
+                        "0.00625", "--height-scale", "0.2", "--weights", weights, "--start", "1.5,4,-1.5708", "--goal",
+                        "4,2", "--iterations", "10000", "--seed", "1", "--out", plan], capture_output=True, text=True)
+    states = json.load(open(plan))["states"] if r.returncode == 0 else []
+    in_wall = [(x, y) for x, y, _ in states if 2.19 <= y <= 2.81]
+    through = bool(states) and all(2.28 <= x <= 2.72 for x, _ in in_wall) and states[-1][1] < 2.19
+    print(f"published model, door plan: {len(states)} states, {len(in_wall)} in the wall's band, "
+          f"{'all in the opening' if through else 'NOT through the opening'}")
+    if not through:
+        print(f"FAIL: the door plan does not pass the opening: {r.stdout} {r.stderr}")
+        failures += 1
+
 print("keras conversion: " + (f"{failures} checks failed" if failures else "every check held"))
 sys.exit(1 if failures else 0)
