@@ -257,6 +257,14 @@ expect_success "collect, shard 1/2" collect --shard 1/2 --threads 2 --out "$dir/
 same_dataset() { diff -r "$1" "$2" >/dev/null; }
 same_dataset "$dir/ds1" "$dir/ds2" && ok || bad "collect: the thread count does not change the dataset"
 same_dataset "$dir/ds1" "$dir/ds3" && ok || bad "collect: two shards into one directory make the same dataset"
+# As users split a collection over machines: 4 shards through GNU parallel (scripts/setup installs it).
+if command -v parallel >/dev/null; then
+  parallel --halt now,fail=1 "$lmp" collect --setup diffdrive --terrains 3 --motions 2500 --chunk 500 --seed 4 \
+    --shard {}/4 --out "$dir/ds5" ::: 0 1 2 3 >"$dir/out" 2>&1 && ok || bad "collect: 4 shards through GNU parallel ran"
+  same_dataset "$dir/ds1" "$dir/ds5" && ok || bad "collect: 4 shards through GNU parallel make the same bytes as one process"
+else
+  skip "GNU parallel is not installed (scripts/setup installs it)"
+fi
 rm "$dir/ds2/chunks/chunk-000003.npy"
 expect_success "collect resumes" collect --threads 2 --out "$dir/ds2"
 grep -q "2000 already there" "$dir/out" && ok || bad "collect: a resumed run skips the chunks already written"
