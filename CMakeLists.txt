@@ -16,6 +16,7 @@ option(LMP_INSTALL          "Generate lmp's install rules"       ${PROJECT_IS_TO
 option(LMP_ENABLE_ASSERTIONS "Turn on LMP_ASSERT (internal invariants)" OFF)
 option(LMP_WERROR           "Treat warnings in lmp's own targets as errors" OFF)
 option(LMP_FUZZ            "Build the libFuzzer harnesses (clang; see scripts/fuzz)" OFF)
+option(LMP_BUILD_PYTHON     "Build the Python module lmp (pybind11; not in sanitizer builds)" ${PROJECT_IS_TOP_LEVEL})
 option(LMP_NATIVE          "Build lmp's own programs for this machine's CPU (-march=native, no FP contraction)" OFF)
 set(LMP_SANITIZE "" CACHE STRING "Sanitizers for lmp's own targets, e.g. address,undefined")
 
@@ -51,6 +52,9 @@ endif()
 
 if(LMP_BUILD_TOOLS)
   add_subdirectory(tools)
+endif()
+if(LMP_BUILD_PYTHON AND NOT LMP_SANITIZE)
+  add_subdirectory(python)
 endif()
 if(LMP_BUILD_TESTS)
   enable_testing()

@@ -84,6 +84,14 @@ if(TARGET lmp_cli)
   set_tests_properties("nn: the published Keras model converts exactly" PROPERTIES SKIP_RETURN_CODE ${LMP_SKIP_RETURN_CODE})
 endif()
 
+# The Python module (pytest, Debian python3-pytest): every binding, and bad input as exceptions.
+if(TARGET lmp_python AND TARGET lmp_cli)
+  add_test(NAME "python: the lmp module"
+           COMMAND ${LMP_DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties("python: the lmp module" PROPERTIES
+                       ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:lmp_python>;LMP_SOURCE_DIR=${PROJECT_SOURCE_DIR};LMP_CLI=$<TARGET_FILE:lmp_cli>")
+endif()
+
 # Packaging: a consumer finds an installed lmp with find_package, another adds the source tree.
 set(prefix ${CMAKE_CURRENT_BINARY_DIR}/packaging/prefix)
 add_test(NAME "packaging: install" COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${prefix})

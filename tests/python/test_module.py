@@ -1,0 +1,169 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# Copyright (c) 2026 the lmp authors
+"""The Python module lmp: each binding against an independent answer, and bad input as Python
+exceptions with lmp's message (never a crash)."""
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+import pytest
+
+import lmp
+
+ROOT = os.environ.get("LMP_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+MODELS = os.path.join(ROOT, "models")
+sys.path.insert(0, os.path.join(ROOT, "python"))
+
+
+def test_heightmaps_round_trip_through_numpy():
+    heights = np.arange(12, dtype=np.float32).reshape(3, 4) / 10
+    m = lmp.Heightmap(heights, 0.5, origin=(1.0, -2.0))
+    assert np.array_equal(m.heights, heights)
+    assert m.resolution == 0.5 and m.origin == (1.0, -2.0) and m.extent == (2.0, 1.5)
+    # float64, non-contiguous and integer arrays are converted, not misread
+    assert np.array_equal(lmp.Heightmap(heights.astype(np.float64)[:, ::2], 1).heights, heights[:, ::2])
+    assert np.array_equal(lmp.Heightmap(np.ones((2, 2), dtype=np.int32), 1).heights, np.ones((2, 2)))
+
+
+@pytest.mark.parametrize("heights, message", [
+    (np.array([[0.0, np.nan]]), "heights must be finite"),
+    (np.zeros((0, 3)), "zero-sized map"),
+])
+def test_bad_heightmaps_raise_lmp_errors(heights, message):
+    with pytest.raises(lmp.Error, match=message):
+        lmp.Heightmap(heights, 0.1)
+
+
+def test_bad_arrays_raise_before_cpp_sees_them():
+    with pytest.raises(ValueError, match="expected shape"):
+        lmp.Heightmap(np.zeros(5), 0.1)
+    with pytest.raises(TypeError, match="real numbers"):
+        lmp.Heightmap(np.array([["a", "b"]]), 0.1)
+    with pytest.raises(lmp.Error, match="resolution must be finite and positive"):
+        lmp.Heightmap(np.zeros((2, 2)), -1)
+    assert issubclass(lmp.Error, ValueError)
+
+
+def test_terrain_generation_is_that_of_the_command_line():
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "t.npy")
+        lmp_cli = os.environ.get("LMP_CLI")
+        a = lmp.generate_terrain("rails", size=2, cells=100, max_height=0.2, seed=3)
+        assert a.heights.shape == (100, 100) and 0 <= a.heights.min() and a.heights.max() <= 0.2 + 1e-6
+        b = lmp.generate_terrain("rails", size=2, cells=100, max_height=0.2, seed=3)
+        assert np.array_equal(a.heights, b.heights)
+        if lmp_cli:
+            subprocess.run([lmp_cli, "terrain", "--family", "rails", "--size", "2", "--cells", "100",
+                            "--max-height", "0.2", "--seed", "3", "--out", path], check=True, capture_output=True)
+            assert np.array_equal(np.load(path), a.heights)
+    with pytest.raises(lmp.Error, match="unknown terrain family"):
+        lmp.generate_terrain("dunes")
+
+
+def test_patches_match_a_bilinear_oracle():
+    # A plane z = 0.1 x + 0.2 y: bilinear interpolation is exact, so the diffdrive's raw-height
+    # patch at (x, y, theta) holds 0.1 px + 0.2 py at each pixel's world position.
+    res = 0.00625
+    xs = (np.arange(400) + 0.5) * res
+    heights = (0.1 * xs[None, :] + 0.2 * xs[:, None]).astype(np.float32)
+    m = lmp.Heightmap(heights, res)
+    poses = np.array([[1.2, 1.3, 0.0], [1.0, 1.4, 0.7]])
+    p = lmp.patches(m, poses, "diffdrive")
+    assert p.shape == (2, 80, 80) and p.dtype == np.float32
+    for (x, y, theta), patch in zip(poses, p):
+        # every pixel's height, minus the centre's, changes linearly: check the gradient along rows
+        # (row 0 ahead) and columns (last column on the right) against the rotated plane
+        ahead = np.array([np.cos(theta), np.sin(theta)])
+        right = np.array([np.sin(theta), -np.cos(theta)])
+        g = np.array([0.1, 0.2])
+        assert np.allclose(patch[:-1, :] - patch[1:, :], g @ ahead * res, atol=1e-5)
+        assert np.allclose(patch[:, 1:] - patch[:, :-1], g @ right * res, atol=1e-5)
+        assert abs(patch[40, 40] - (0.1 * x + 0.2 * y)) < 0.005
+    with pytest.raises(ValueError, match="poses: non-finite"):
+        lmp.patches(m, np.array([[np.nan, 1, 0]]), "diffdrive")
+    with pytest.raises(ValueError, match=r"poses: expected shape \(n, 3\)"):
+        lmp.patches(m, np.zeros((2, 2)), "diffdrive")
+    with pytest.raises(ValueError, match="setup must be"):
+        lmp.patches(m, poses, "tank")
+
+
+def test_predict_matches_the_command_line():
+    net = lmp.Network("diffdrive", os.path.join(MODELS, "diffdrive.safetensors"))
+    rng = np.random.default_rng(0)
+    patches = (rng.random((5, 80, 80)) * 0.05).astype(np.float32)
+    controls = np.stack([rng.choice([-0.08, 0.08], 5), rng.uniform(-0.5, 0.5, 5)], axis=1).astype(np.float32)
+    y = net.predict(patches, controls)
+    assert y.shape == (5, 2) and np.all((0 <= y[:, 0]) & (y[:, 0] <= 1))
+    lmp_cli = os.environ.get("LMP_CLI")
+    if lmp_cli:
+        with tempfile.TemporaryDirectory() as tmp:
+            p, u, out = (os.path.join(tmp, f) for f in ("p.npy", "u.npy", "y.npy"))
+            np.save(p, patches), np.save(u, controls)
+            subprocess.run([lmp_cli, "predict", "--weights", os.path.join(MODELS, "diffdrive.safetensors"), "--patches", p,
+                            "--inputs", u, "--out", out], check=True, capture_output=True)
+            assert np.allclose(np.load(out), y, atol=1e-6)
+    with pytest.raises(ValueError, match=r"motions: expected shape \(5, 2\)"):
+        net.predict(patches, controls[:4])
+    with pytest.raises(ValueError, match="patches: non-finite"):
+        bad = patches.copy()
+        bad[1, 2, 3] = np.inf
+        net.predict(bad, controls)
+    with pytest.raises(ValueError, match=r"patches: expected shape \(n, 80, 80\)"):
+        net.predict(np.zeros((5, 100, 100)), controls)
+    with pytest.raises(lmp.Error, match="cannot open"):
+        lmp.Network("diffdrive", "/nowhere.safetensors")
+    with pytest.raises(lmp.Error, match="architecture 'DiffDriveNet'"):
+        lmp.Network("rover", os.path.join(MODELS, "diffdrive.safetensors"))
+
+
+def test_plans_are_feasible_and_run_in_the_simulator():
+    door = lmp.read_heightmap(os.path.join(ROOT, "maps", "door.png"), 0.00625, height_scale=0.2)
+    net = lmp.Network("diffdrive", os.path.join(MODELS, "diffdrive.safetensors"))
+    plan = lmp.plan(net, door, (1.5, 4.0, -1.5708), (4.0, 2.0), iterations=10000, seed=1)
+    assert plan["solved"] and plan["states"].shape[1] == 3 and len(plan["controls"]) == len(plan["p_success"])
+    assert all(p > 0.98 for p in plan["p_success"])  # tau
+    assert np.hypot(*(plan["states"][-1, :2] - (4, 2))) <= 0.1
+    run = lmp.simulate_diffdrive(door, plan["states"][0], plan["controls"])
+    assert len(run["motions_success"]) >= 1
+    rover = lmp.Network("rover", os.path.join(MODELS, "rover.safetensors"))
+    terrain = lmp.generate_terrain("bumps", size=4, cells=200, max_height=0.1, seed=3)
+    r = lmp.plan(rover, terrain, (1.0, 1.0, 0.0), (2.5, 2.5), iterations=600, seed=1)
+    assert r["solved"] and all(p > 0.5 for p in r["p_success"])
+    with pytest.raises(lmp.Error, match="start lies outside"):
+        lmp.plan(rover, terrain, (0.1, 1.0, 0.0), (2.5, 2.5), iterations=10)
+    with pytest.raises(ValueError, match="start: not finite"):
+        lmp.plan(rover, terrain, (np.nan, 1.0, 0.0), (2.5, 2.5), iterations=10)
+
+
+def test_planning_releases_the_gil():
+    # While C++ plans, another Python thread runs: a plan that holds the GIL would stop it.
+    import threading
+    import time
+    door = lmp.read_heightmap(os.path.join(ROOT, "maps", "door.png"), 0.00625, height_scale=0.2)
+    net = lmp.Network("diffdrive", os.path.join(MODELS, "diffdrive.safetensors"))
+    t = threading.Thread(target=lmp.plan, args=(net, door, (1.5, 4.0, -1.5708), (4.0, 2.0)),
+                         kwargs={"iterations": 10**9, "seconds": 1.0, "seed": 2})
+    t.start()
+    ticks = 0  # 10 ms naps of this thread during the 1 s plan: ~100 if it may run, ~1 if not
+    while t.is_alive():
+        time.sleep(0.01)
+        ticks += 1
+    t.join()
+    assert ticks > 20
+
+
+def test_datasets_and_their_patches():
+    d = lmp.Dataset(os.path.join(ROOT, "data", "rover"))
+    assert d.setup == "rover" and len(d) == 30000
+    c = d.columns()
+    assert c["pose"].shape == (30000, 3) and c["motion"].shape == (30000, 2)
+    assert 0.5 < c["success"].mean() < 0.9 and c["failure_reasons"][0] == "none"
+    patches, motions = d.samples([0, 1, 30000])  # 30000: record 0 mirrored
+    assert patches.shape == (3, 100, 100) and np.allclose(motions[0], c["motion"][0])
+    assert np.array_equal(patches[2], patches[0][:, ::-1]) and motions[2][1] == -motions[0][1]
+    with pytest.raises(IndexError):
+        d.samples([60000])
+    with pytest.raises(lmp.Error, match="cannot open"):
+        lmp.Dataset("/nowhere")
