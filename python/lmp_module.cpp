@@ -323,6 +323,31 @@ class Dataset {
       set_;
 };
 
+// What a setup is (lmp::RobotSetup), for Python code that trains or plans for it.
+py::dict setup_info(const std::string& setup) {
+  return with_setup(setup, [](auto s) {
+    using Setup = decltype(s);
+    py::dict out;
+    out["name"] = std::string(Setup::name);
+    out["architecture"] = std::string(Setup::Net::Arch::name);
+    out["patch_size"] = Setup::Net::patch_size;
+    out["motion_size"] = Setup::Net::motion_size;
+    out["tau"] = Setup::tau;
+    out["goal_tolerance"] = Setup::goal_tolerance;
+    out["motion_meaning"] = std::string(Setup::motion_meaning);
+    out["regression_meaning"] = std::string(Setup::regression_meaning);
+    out["regression_on_failure"] = Setup::regression_on_failure;
+    out["mirror_symmetric"] = Setup::mirror_symmetric;
+    out["regression_weight"] = lmp::training_defaults<Setup>().regression_weight;
+    std::vector<double> scale(std::size_t(Setup::Net::motion_size), 1.0);
+    if constexpr (requires { Setup::training_motion_scale; }) {
+      scale.assign(Setup::training_motion_scale.begin(), Setup::training_motion_scale.end());
+    }
+    out["training_motion_scale"] = scale;
+    return out;
+  });
+}
+
 }  // namespace
 
 PYBIND11_MODULE(lmp, m) {
@@ -355,6 +380,8 @@ PYBIND11_MODULE(lmp, m) {
         },
         py::arg("family"), py::arg("size") = 10.0, py::arg("cells") = 500, py::arg("max_height") = 0.5, py::arg("seed") = 0,
         "A procedural terrain: bumps, holes, slope_rocks, steps, rails or bars.");
+  m.def("setup_info", &setup_info, py::arg("setup"),
+        "What a setup ('rover' or 'diffdrive') is: patch and motion sizes, tau, meanings, training defaults.");
   m.def("patches", &patches, py::arg("map"), py::arg("poses"), py::arg("setup"),
         "Robot-centred patches [n, s, s] (float32) of the setup at poses [n, 3] (x, y, theta).");
 
