@@ -25,11 +25,23 @@ include(cmake/lmp_dependencies.cmake)
 add_library(lmp INTERFACE)
 add_library(lmp::lmp ALIAS lmp)
 file(GLOB_RECURSE lmp_headers CONFIGURE_DEPENDS include/lmp/*.hpp)
+list(FILTER lmp_headers EXCLUDE REGEX "include/lmp/ompl/")  # needs OMPL: target lmp::ompl below
 target_sources(lmp INTERFACE FILE_SET HEADERS BASE_DIRS include FILES ${lmp_headers})
 target_compile_features(lmp INTERFACE cxx_std_20)
 target_link_libraries(lmp INTERFACE Eigen3::Eigen nanoflann::nanoflann nlohmann_json::nlohmann_json lmp::stb)
 if(LMP_ENABLE_ASSERTIONS)
   target_compile_definitions(lmp INTERFACE LMP_ENABLE_ASSERTIONS)
+endif()
+# lmp models in OMPL's planners (include/lmp/ompl/), where OMPL is found (Debian libompl-dev).
+find_package(ompl QUIET)
+if(ompl_FOUND OR OMPL_FOUND)
+  add_library(lmp_ompl INTERFACE)
+  add_library(lmp::ompl ALIAS lmp_ompl)
+  # OMPL_LIBRARIES also names Boost's development libraries, which libompl-dev does not pull
+  # in; libompl itself is the first entry and carries its own runtime dependencies.
+  list(GET OMPL_LIBRARIES 0 lmp_ompl_library)
+  target_include_directories(lmp_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(lmp_ompl INTERFACE lmp ${lmp_ompl_library})
 endif()
 # Each public header must compile on its own: target all_verify_interface_header_sets.
 set_property(TARGET lmp PROPERTY VERIFY_INTERFACE_HEADER_SETS ${PROJECT_IS_TOP_LEVEL})

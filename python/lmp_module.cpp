@@ -223,9 +223,12 @@ py::dict plan(const Network& network, std::shared_ptr<const lmp::Heightmap> map,
 }
 
 // Runs controls [n, 2] (v, omega, each held 1 s) from a start pose in the differential drive's
-// simulator: per motion, success and distance, up to the first contact.
+// simulator: per motion, success and duration (up to a contact), until the first contact.
 py::dict simulate_diffdrive(const lmp::Heightmap& map, std::vector<double> start, const py::handle& controls) {
   if (start.size() != 3) throw py::value_error("start must be (x, y, theta)");
+  for (const double v : start) {
+    if (!std::isfinite(v)) throw py::value_error("start: not finite");
+  }
   const auto u = real_array<double>(controls, "controls", {-1, 2});
   require_finite(u, "controls");
   std::vector<lmp::Twist> twists;
@@ -237,12 +240,12 @@ py::dict simulate_diffdrive(const lmp::Heightmap& map, std::vector<double> start
     run = lmp::sim::execute_controls(simulator, {start[0], start[1], start[2]}, twists, lmp::UnicycleLimits{}.duration);
   }
   std::vector<bool> success;
-  std::vector<double> distance;
-  for (const auto& s : run.segments) success.push_back(s.success), distance.push_back(s.duration);
+  std::vector<double> seconds;
+  for (const auto& s : run.segments) success.push_back(s.success), seconds.push_back(s.duration);
   py::dict out;
   out["success"] = run.success();
   out["motions_success"] = success;
-  out["motions_distance"] = distance;
+  out["motions_duration"] = seconds;
   return out;
 }
 

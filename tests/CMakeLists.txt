@@ -92,6 +92,18 @@ if(TARGET lmp_python AND TARGET lmp_cli)
                        ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:lmp_python>;LMP_SOURCE_DIR=${PROJECT_SOURCE_DIR};LMP_CLI=$<TARGET_FILE:lmp_cli>")
 endif()
 
+# The OMPL bridge (include/lmp/ompl/), where Debian's libompl-dev is found.
+if(TARGET lmp_ompl)
+  add_executable(lmp_tests_ompl ompl/test_ompl_bridge.cpp)
+  target_link_libraries(lmp_tests_ompl PRIVATE lmp::ompl lmp_warnings lmp_test_main)
+  target_include_directories(lmp_tests_ompl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(lmp_tests_ompl PRIVATE LMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME "ompl: OMPL's planners with lmp's models" COMMAND lmp_tests_ompl)
+  # Under LeakSanitizer: OMPL's control::SST leaks the nodes it prunes (lsan.supp says why).
+  set_tests_properties("ompl: OMPL's planners with lmp's models" PROPERTIES ENVIRONMENT
+                       "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/ompl/lsan.supp:fast_unwind_on_malloc=0")
+endif()
+
 # Packaging: a consumer finds an installed lmp with find_package, another adds the source tree.
 set(prefix ${CMAKE_CURRENT_BINARY_DIR}/packaging/prefix)
 add_test(NAME "packaging: install" COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${prefix})

@@ -177,7 +177,8 @@ struct Setup {
     return Eigen::Vector3d(std::cos(turn), std::sin(turn), std::hypot(target[0], target[1])).cast<float>();
   }
   static Net::Motion mirror(const Net::Motion& m) { return {m[0], -m[1], m[2]}; }
-  static constexpr lmp::TrainingDefaults training{.regression_weight = 0.1};  // durations of 1-5 s
+  // The duration's squared error (durations of 0.5-6 s) weighs a tenth against the cross-entropy.
+  static constexpr lmp::TrainingDefaults training{.regression_weight = 0.1};
 };
 static_assert(lmp::RobotSetup<Setup>);
 

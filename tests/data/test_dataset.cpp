@@ -153,10 +153,26 @@ TEST_CASE("dataset: malformed manifests and chunks are rejected with a message n
   write_row({0, 1, 1, 0, 0.08f, 0, 0, 0.08f, 2});  // the manifest knows none and contact only
   CHECK_THROWS_WITH_AS((void)dir.read_chunk(m, 0), doctest::Contains("column failure: no such reason"), lmp::Error);
   // Records that do not fit the manifest are not written.
-  CHECK_THROWS_WITH_AS(dir.write_chunk(m, 0, {{0, 1, 1, 0, {0.08}, true, 0.08, 0}}), doctest::Contains("1 motion values"),
+  const lmp::data::MotionRecord fine{0, 1, 1, 0, {0.08, 0}, true, 0.08, 0};
+  const auto with = [&](auto edit) {
+    auto r = fine;
+    edit(r);
+    return std::vector<lmp::data::MotionRecord>{fine, r};
+  };
+  CHECK_THROWS_WITH_AS(dir.write_chunk(m, 0, with([](auto& r) { r.motion = {0.08}; })), doctest::Contains("1 motion values"),
                        lmp::Error);
-  CHECK_THROWS_WITH_AS(dir.write_chunk(m, 0, {{0, 1, 1, 0, {0.08, 0}, false, 0.08, 5}}), doctest::Contains("failure 5"),
+  CHECK_THROWS_WITH_AS(dir.write_chunk(m, 0, with([](auto& r) { r.failure = 5; })), doctest::Contains("failure 5"), lmp::Error);
+  CHECK_THROWS_WITH_AS(dir.write_chunk(m, 0, with([](auto& r) { r.terrain = 3; })), doctest::Contains("terrain 3"), lmp::Error);
+  CHECK_THROWS_WITH_AS(dir.write_chunk(m, 0, with([](auto& r) { r.regression = NAN; })),
+                       doctest::Contains("record 1 holds nan, not a finite float"), lmp::Error);
+  CHECK_THROWS_WITH_AS(dir.write_chunk(m, 0, with([](auto& r) { r.x = 1e300; })), doctest::Contains("not a finite float"),
                        lmp::Error);
+  CHECK_THROWS_WITH_AS(dir.write_chunk(m, 0, {fine}), doctest::Contains("1 records for a chunk of 2"), lmp::Error);
+  // Nor a manifest the reader would reject.
+  auto unnamed = m;
+  unnamed.failure_reasons = {"fell"};
+  CHECK_THROWS_WITH_AS(lmp::data::DatasetDirectory(tmp.path() / "other").create_or_check(unnamed),
+                       doctest::Contains("the first \"none\""), lmp::Error);
   write_row({0, 1, 1, 0, 0.08f, 0, 1, 0.08f, 9});
   CHECK_THROWS_WITH_AS((void)dir.read_chunk(m, 0), doctest::Contains("column failure: no such reason"), lmp::Error);
   const std::size_t shape[] = {1, 9};

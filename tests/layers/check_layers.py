@@ -10,7 +10,7 @@ import sys
 
 # Bottom to top; "core" is the headers directly in include/lmp/.
 LAYERS = ["core", "detail", "io", "space", "terrain", "nn", "nearest", "model", "cost", "planner", "sim",
-          "eval", "data", "robots", "viz", "experiment"]
+          "eval", "data", "robots", "viz", "experiment", "ompl"]
 AGGREGATES = {"lmp/lmp.hpp", "lmp/concepts.hpp"}  # gather everything for users, included by nothing inside
 
 

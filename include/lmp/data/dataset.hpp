@@ -198,6 +198,17 @@ inline TerrainRef terrain_from_json(const nlohmann::json& j, const std::string& 
 }
 }  // namespace detail
 
+namespace detail {
+/// What every manifest must say of its robot, written or read. \throws lmp::Error.
+inline void check_robot_fields(const Manifest& m, const std::string& name) {
+  if (m.setup.empty()) throw Error(name + ": \"setup\" must name the robot");
+  if (m.motion_values == 0 || m.motion_values > 64) throw Error(name + ": a motion holds 1 to 64 values");
+  if (m.failure_reasons.empty() || m.failure_reasons.front() != "none" || m.failure_reasons.size() > 256) {
+    throw Error(name + ": \"failure_reasons\" must list up to 256 reasons, the first \"none\"");
+  }
+}
+}  // namespace detail
+
 inline nlohmann::json manifest_json(const Manifest& m) {
   nlohmann::json terrains = nlohmann::json::array();
   for (const auto& t : m.terrains) terrains.push_back(detail::terrain_json(t));
@@ -237,9 +248,7 @@ inline Manifest parse_manifest(std::string_view text, const std::string& name) {
   m.motion_meaning = detail::get<std::string>(j, "motion", name);
   m.regression_meaning = detail::get<std::string>(j, "regression", name);
   m.failure_reasons = detail::get<std::vector<std::string>>(j, "failure_reasons", name);
-  if (m.failure_reasons.empty() || m.failure_reasons.front() != "none" || m.failure_reasons.size() > 256) {
-    throw Error(name + ": \"failure_reasons\" must list up to 256 reasons, the first \"none\"");
-  }
+  detail::check_robot_fields(m, name);
   const auto it = j.find("terrains");
   if (it == j.end() || !it->is_array() || it->empty()) throw Error(name + ": \"terrains\" must be a non-empty array");
   for (std::size_t i = 0; i < it->size(); ++i) {
@@ -269,31 +278,50 @@ class DatasetDirectory {
   /// Writes the manifest, or checks that the one already there describes the same dataset (so
   /// that a resumed or sharded collection cannot mix two datasets). \throws lmp::Error if not.
   void create_or_check(const Manifest& m) const {
+    detail::check_robot_fields(m, manifest_path().string());
+    if (m.terrains.empty() || m.motions_per_chunk == 0) {
+      throw Error(manifest_path().string() + ": a dataset needs terrains and motions per chunk");
+    }
     std::filesystem::create_directories(root_ / "chunks");
     if (std::filesystem::exists(manifest_path())) {
       if (manifest_json(read_manifest()) != manifest_json(m)) {
         throw Error(root_.string() + " holds a different dataset (other setup, seed, sizes or terrains); "
-                                     "use another --out directory");
+                                     "write this one into another directory");
       }
       return;
     }
     lmp::detail::write_file_atomically(manifest_path(), manifest_json(m).dump(1) + "\n");
   }
 
-  /// Writes chunk c atomically: a chunk file that exists is complete.
-  /// \throws lmp::Error if a record does not fit the manifest (motion size, failure reason).
+  /// Writes chunk c atomically: a chunk file that exists is complete, so nothing is written
+  /// that the reader would reject. \throws lmp::Error if the records do not fit the manifest
+  /// (their count, terrain, motion size, failure reason) or a value is not a finite float.
   void write_chunk(const Manifest& m, std::size_t c, const std::vector<MotionRecord>& records) const {
+    const std::string where = chunk_path(c).string();
+    if (c >= m.chunks() || records.size() != m.chunk_size(c)) {
+      throw Error(where + ": " + std::to_string(records.size()) + " records for a chunk of " +
+                  std::to_string(c < m.chunks() ? m.chunk_size(c) : 0));
+    }
     const std::size_t width = m.motion_values + 7;
     std::vector<float> values;
     values.reserve(records.size() * width);
-    for (const auto& r : records) {
-      if (r.motion.size() != m.motion_values || r.failure < 0 || std::size_t(r.failure) >= m.failure_reasons.size()) {
-        throw Error(chunk_path(c).string() + ": a record with " + std::to_string(r.motion.size()) +
-                    " motion values or failure " + std::to_string(r.failure) + " does not fit the " + m.setup + " dataset");
+    const auto put = [&](double v, std::size_t row) {
+      if (!std::isfinite(v) || std::abs(v) > double(std::numeric_limits<float>::max())) {
+        throw Error(where + ": record " + std::to_string(row) + " holds " + std::to_string(v) + ", not a finite float");
       }
-      for (const double v : {double(r.terrain), r.x, r.y, r.theta}) values.push_back(float(v));
-      for (const double v : r.motion) values.push_back(float(v));
-      for (const double v : {r.success ? 1.0 : 0.0, r.regression, double(r.failure)}) values.push_back(float(v));
+      values.push_back(float(v));
+    };
+    for (std::size_t i = 0; i < records.size(); ++i) {
+      const auto& r = records[i];
+      if (r.motion.size() != m.motion_values || r.failure < 0 || std::size_t(r.failure) >= m.failure_reasons.size() ||
+          r.terrain >= m.terrains.size()) {
+        throw Error(where + ": record " + std::to_string(i) + " (terrain " + std::to_string(r.terrain) + ", " +
+                    std::to_string(r.motion.size()) + " motion values, failure " + std::to_string(r.failure) +
+                    ") does not fit the " + m.setup + " dataset");
+      }
+      for (const double v : {double(r.terrain), r.x, r.y, r.theta}) put(v, i);
+      for (const double v : r.motion) put(v, i);
+      for (const double v : {r.success ? 1.0 : 0.0, r.regression, double(r.failure)}) put(v, i);
     }
     const std::size_t shape[] = {records.size(), width};
     write_npy(chunk_path(c), shape, values);
@@ -348,7 +376,7 @@ inline Dataset read_dataset(const std::filesystem::path& root) {
   for (std::size_t c = 0; c < d.manifest.chunks(); ++c) {
     if (!dir.has_chunk(c)) {
       throw Error(root.string() + ": chunk " + std::to_string(c) + " of " + std::to_string(d.manifest.chunks()) +
-                  " is missing (resume the collection with the same lmp collect command)");
+                  " is missing (resume the collection that made it, e.g. the same lmp collect command)");
     }
     const auto chunk = dir.read_chunk(d.manifest, c);
     d.motions.insert(d.motions.end(), chunk.begin(), chunk.end());

@@ -35,14 +35,27 @@ class TrainingSet {
   using Net = typename Setup::Net;
   static constexpr int patch_size = Net::patch_size;
 
-  /// \throws lmp::Error if the dataset was collected for another setup.
+  /// Refers to `dataset`, which must outlive it.
+  /// \throws lmp::Error if the dataset was collected for another setup, or a record does not
+  /// fit it (a dataset built by hand).
   explicit TrainingSet(const Dataset& dataset) : dataset_(dataset) {
-    if (dataset.manifest.setup != Setup::name || dataset.manifest.motion_values != Setup::motion_values) {
-      throw Error("training: the dataset holds " + dataset.manifest.setup + " motions, not " + std::string(Setup::name) +
-                  " ones");
+    const auto& m = dataset.manifest;
+    if (m.setup != Setup::name) {
+      throw Error("training: the dataset holds " + m.setup + " motions, not " + std::string(Setup::name) + " ones");
     }
-    for (const auto& t : dataset.manifest.terrains) terrains_.push_back(t.make());
+    if (m.motion_values != Setup::motion_values) {
+      throw Error("training: the dataset's motions hold " + std::to_string(m.motion_values) + " values, the " +
+                  std::string(Setup::name) + "'s " + std::to_string(Setup::motion_values));
+    }
+    for (std::size_t i = 0; i < dataset.motions.size(); ++i) {
+      const auto& r = dataset.motions[i];
+      if (r.terrain >= m.terrains.size() || r.motion.size() != Setup::motion_values) {
+        throw Error("training: record " + std::to_string(i) + " has no terrain or motion of this dataset");
+      }
+    }
+    for (const auto& t : m.terrains) terrains_.push_back(t.make());
   }
+  explicit TrainingSet(Dataset&&) = delete;  // it would refer to a temporary
 
   [[nodiscard]] const Dataset& dataset() const { return dataset_; }
 

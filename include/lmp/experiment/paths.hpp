@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include <lmp/error.hpp>
 #include <lmp/eval/metrics.hpp>
 #include <lmp/eval/subpaths.hpp>
 #include <lmp/experiment/report_json.hpp>
@@ -86,6 +87,7 @@ inline TableRow table_row(const std::vector<double>& p, const std::vector<bool>&
 
 /// The path experiment's analysis of `trials` (the paper's code: every sub-path that starts at
 /// the start or after a motion that succeeded).
+/// \throws lmp::Error if a trial ran more motions than it planned or lacks predictions.
 inline PathReport analyse(const std::vector<PathTrial>& trials) {
   PathReport r;
   r.trials = trials.size();
@@ -94,6 +96,10 @@ inline PathReport analyse(const std::vector<PathTrial>& trials) {
   double executed_time = 0;
   for (const auto& t : trials) {
     if (!t.solved) continue;
+    if (t.run.segments.size() > t.predicted_success.size() || t.predicted_duration.size() != t.predicted_success.size()) {
+      throw Error("experiment: a trial ran " + std::to_string(t.run.segments.size()) + " motions of a path with " +
+                  std::to_string(t.predicted_success.size()) + " predicted ones");
+    }
     ++r.solved;
     r.succeeded += t.run.success();
     if (t.run.success()) executed_time += t.run.duration();

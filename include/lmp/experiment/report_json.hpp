@@ -3,11 +3,13 @@
 #pragma once
 
 #include <cmath>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <span>
 #include <string>
 #include <vector>
 
+#include <lmp/error.hpp>
 #include <lmp/eval/metrics.hpp>
 #include <lmp/sim/execution.hpp>
 
@@ -34,11 +36,15 @@ inline nlohmann::json regression_json(const std::vector<RegressionBin>& table) {
 }
 
 /// One execution of a plan as JSON: its success, duration and motions, each failure named from
-/// `failure_names` (the setup's).
+/// `failure_names` (the setup's). \throws lmp::Error for a failure number without a name.
 template <class Names>
 nlohmann::json run_json(const sim::PlanRun& run, const Names& failure_names) {
   nlohmann::json segments = nlohmann::json::array();
   for (const auto& s : run.segments) {
+    if (s.failure < 0 || std::size_t(s.failure) >= std::size(failure_names)) {
+      throw Error("experiment: failure " + std::to_string(s.failure) + " has no name among the setup's " +
+                  std::to_string(std::size(failure_names)));
+    }
     segments.push_back({{"success", s.success},
                         {"failure", std::string(failure_names[std::size_t(s.failure)])},
                         {"duration", s.duration},

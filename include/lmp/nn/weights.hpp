@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -46,7 +47,8 @@ typename LocalMotionNet<Arch, T>::Motion motion_scale_of(const Safetensors& file
     const std::size_t end = std::min(text.find(',', begin), text.size());
     double v = 0;
     const auto [ptr, ec] = std::from_chars(text.data() + begin, text.data() + end, v);
-    if (ec != std::errc() || ptr != text.data() + end || !std::isfinite(v) || v == 0 || (k + 1 < Arch::motion_size) != (end < text.size())) {
+    const bool representable = std::isfinite(v) && std::abs(v) <= double(std::numeric_limits<T>::max()) && T(v) != T(0);
+    if (ec != std::errc() || ptr != text.data() + end || !representable || (k + 1 < Arch::motion_size) != (end < text.size())) {
       throw Error(name + ": metadata motion_scale '" + text + "' must be " + std::to_string(Arch::motion_size) +
                   " finite, non-zero factors separated by commas");
     }
