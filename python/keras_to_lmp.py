@@ -19,10 +19,13 @@ omega in rad/s, and its patch as lmp cuts it (row 0 ahead, the last column on th
 the file's metadata says motion_scale 1,1, the published convention.
 """
 import json
-import struct
+import os
 import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from safetensors_f32 import write_safetensors  # noqa: E402
 
 FILTERS = (10, 10, 8, 6)
 
@@ -138,20 +141,6 @@ def convert(h5_path):
     for name, array in tensors.items():
         expect(np.all(np.isfinite(array)), f"tensor {name}: non-finite values")
     return tensors
-
-
-def write_safetensors(tensors, path, metadata):
-    header, offset = {"__metadata__": metadata}, 0
-    arrays = {k: np.ascontiguousarray(v, dtype="<f4") for k, v in tensors.items()}
-    for name, array in arrays.items():
-        header[name] = {"dtype": "F32", "shape": list(array.shape), "data_offsets": [offset, offset + array.nbytes]}
-        offset += array.nbytes
-    text = json.dumps(header).encode()
-    text += b" " * (-len(text) % 8)
-    with open(path, "wb") as out:
-        out.write(struct.pack("<Q", len(text)) + text)
-        for array in arrays.values():
-            out.write(array.tobytes())
 
 
 def main(argv):

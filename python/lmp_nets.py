@@ -15,12 +15,11 @@ the published convention, v in m/s, omega in rad/s), which save_safetensors writ
 file's metadata as lmp reads it. Patches follow lmp's convention: row 0 ahead
 of the robot, the last column on its right.
 """
-import json
-import struct
-
 import numpy as np
 import torch
 from torch import nn
+
+from safetensors_f32 import write_safetensors
 
 
 class Head(nn.Module):
@@ -81,16 +80,7 @@ def save_safetensors(net, path):
     """Writes the state_dict as F32 safetensors with lmp's metadata."""
     tensors = {k: v.detach().to(torch.float32).contiguous().numpy() for k, v in net.state_dict().items()}
     scale = ",".join(repr(float(v)) for v in net.motion_scale)
-    header, offset = {"__metadata__": {"architecture": net.architecture, "motion_scale": scale}}, 0
-    for name, array in tensors.items():
-        header[name] = {"dtype": "F32", "shape": list(array.shape), "data_offsets": [offset, offset + array.nbytes]}
-        offset += array.nbytes
-    text = json.dumps(header).encode()
-    text += b" " * (-len(text) % 8)
-    with open(path, "wb") as f:
-        f.write(struct.pack("<Q", len(text)) + text)
-        for array in tensors.values():
-            f.write(array.astype("<f4").tobytes())
+    write_safetensors(tensors, path, {"architecture": net.architecture, "motion_scale": scale})
 
 
 def predict(net, patches, motions):
