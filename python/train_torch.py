@@ -10,6 +10,7 @@ safetensors that lmp loads (with the motion scale it trained with).
 
 Patches come from the lmp module (lmp.Dataset.samples: cut in C++, as lmp train cuts them)."""
 import argparse
+import ctypes
 import os
 import sys
 import time
@@ -42,6 +43,20 @@ def roc_auc(scores, labels):
     return (ranks[y].sum() - positives * (positives + 1) / 2) / (positives * negatives)
 
 
+def keep_freed_memory():
+    """Keeps freed memory in the process (glibc): PyTorch allocates fresh tensors every step, and
+    returning them to the system costs a page fault per 4 KiB when they are touched again (2.3x
+    the training time on the machines lmp is developed on)."""
+    try:
+        libc = ctypes.CDLL("libc.so.6")
+    except OSError:
+        return  # not glibc
+    M_TRIM_THRESHOLD, M_TOP_PAD, M_MMAP_THRESHOLD = -1, -2, -3
+    libc.mallopt(M_MMAP_THRESHOLD, 32 << 20)  # glibc's largest: bigger blocks are still mapped
+    libc.mallopt(M_TRIM_THRESHOLD, 2**31 - 1)
+    libc.mallopt(M_TOP_PAD, 256 << 20)
+
+
 def batches(dataset, ids, size, device):
     for start in range(0, len(ids), size):
         part = ids[start:start + size]
@@ -58,10 +73,12 @@ def main():
     parser.add_argument("--lr", type=float, default=1e-3)
     parser.add_argument("--patience", type=int, default=4)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--threads", type=int, default=os.cpu_count() or 1, help="CPU threads of PyTorch")
     parser.add_argument("--device", default="cuda" if torch.cuda.is_available() else "cpu")
     a = parser.parse_args()
     torch.manual_seed(a.seed)
-    torch.set_num_threads(max(1, os.cpu_count() or 1))
+    torch.set_num_threads(max(1, a.threads))
+    keep_freed_memory()
     rng = np.random.default_rng(a.seed)
 
     dataset = lmp.Dataset(a.data)
@@ -105,14 +122,32 @@ def main():
         net.eval()
         total, scores = 0.0, []
         with torch.no_grad():
-            for part, patches, motions in batches(dataset, ids, 1024, a.device):
+            # 256 keeps the blocks below glibc's mmap threshold
+            for part, patches, motions in batches(dataset, ids, 256, a.device):
                 total += float(loss_of(part, patches, motions)) * len(part)
                 scores.append(torch.softmax(net(patches, motions)[0], dim=1)[:, 0].cpu().numpy())
         return total / len(ids), np.concatenate(scores)
 
-    best, best_loss, since = None, float("inf"), 0
+    # After every epoch the run is saved beside --out, so that an interrupted run resumes at the
+    # epoch it was in (with the same options) and ends as an uninterrupted one would.
+    checkpoint = a.out + ".checkpoint"
+    options = {k: v for k, v in vars(a).items() if k not in ("threads", "device")}
+    best, best_loss, since, first = None, float("inf"), 0, 1
+    if os.path.exists(checkpoint):
+        state = torch.load(checkpoint, map_location=a.device)
+        if state["options"] != options:
+            sys.exit(f"train_torch.py: {checkpoint} is of a run with other options ({state['options']}); "
+                     "remove it to start again")
+        net.load_state_dict(state["net"])
+        optimiser.load_state_dict(state["optimiser"])
+        best, best_loss, since, first = state["best"], state["best_loss"], state["since"], state["epoch"] + 1
+        rng.bit_generator.state = state["rng"]
+        torch.set_rng_state(state["torch_rng"])
+        print(f"resuming after epoch {state['epoch']} from {checkpoint}")
     print(f"training {info['architecture']} in PyTorch on {a.device}: {len(train)} motions, validating on {len(validation)}")
-    for epoch in range(1, a.epochs + 1):
+    for epoch in range(first, a.epochs + 1):
+        if since >= a.patience:
+            break
         t0, net_loss = time.time(), 0.0
         net.train()
         order = rng.permutation(train)
@@ -131,8 +166,11 @@ def main():
             best = {k: v.detach().clone() for k, v in net.state_dict().items()}
         else:
             since += 1
-            if since >= a.patience:
-                break
+        state = {"options": options, "epoch": epoch, "net": net.state_dict(), "optimiser": optimiser.state_dict(),
+                 "best": best, "best_loss": best_loss, "since": since, "rng": rng.bit_generator.state,
+                 "torch_rng": torch.get_rng_state()}
+        torch.save(state, checkpoint + ".tmp")
+        os.replace(checkpoint + ".tmp", checkpoint)  # whole or not at all
     net.load_state_dict(best)
     if len(evaluation):
         _, scores = evaluate(evaluation)
@@ -140,6 +178,7 @@ def main():
     net.to("cpu")
     net.motion_scale = net.motion_scale.cpu()
     lmp_nets.save_safetensors(net, a.out)
+    os.remove(checkpoint)
     print(f"wrote {a.out}")
 
 

@@ -33,6 +33,7 @@ lmp_add_test_folder(model)
 lmp_add_test_folder(sim)
 lmp_add_test_folder(data)
 lmp_add_test_folder(viz)
+lmp_add_test_folder(experiment)
 add_subdirectory(fuzz)
 
 # The MuJoCo rover and the cross-check of the diffdrive simulator, only where MuJoCo is

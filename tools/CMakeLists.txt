@@ -1,4 +1,4 @@
-add_executable(lmp_cli lmp.cpp baseline.cpp collect.cpp door.cpp execute.cpp learn.cpp plan.cpp)
+add_executable(lmp_cli lmp.cpp baseline.cpp collect.cpp door.cpp execute.cpp experiment.cpp learn.cpp plan.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(lmp_cli PRIVATE Threads::Threads)
 set_target_properties(lmp_cli PROPERTIES OUTPUT_NAME lmp)

@@ -20,6 +20,7 @@
 
 #include "commands.hpp"
 #include "progress.hpp"
+#include "runs.hpp"
 
 namespace lmp::cli {
 namespace {
@@ -37,22 +38,6 @@ void print_summary(const data::Dataset& d) {
     std::printf("  %-10s %2zu terrains %8zu motions, %5.1f%% successful\n", data::split_names[s], terrains[s], motions[s],
                 motions[s] ? 100.0 * double(successes[s]) / double(motions[s]) : 0.0);
   }
-}
-
-// "i/n" for --shard.
-std::pair<std::size_t, std::size_t> shard_of(const Command& c) {
-  const std::string text = c.text("shard");
-  const auto slash = text.find('/');
-  std::size_t i = 0, n = 0;
-  const auto parse = [&](std::string_view s, std::size_t& v) {
-    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    return ec == std::errc() && end == s.data() + s.size() && !s.empty();
-  };
-  if (slash == std::string::npos || !parse(std::string_view(text).substr(0, slash), i) ||
-      !parse(std::string_view(text).substr(slash + 1), n) || n == 0 || i >= n) {
-    c.fail("--shard needs i/n with 0 <= i < n, got '" + text + "'");
-  }
-  return {i, n};
 }
 
 }  // namespace

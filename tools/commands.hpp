@@ -28,6 +28,8 @@ int run_execute(const Command& c);
 
 Command experiment_command();
 int run_experiment(const Command& c);
+Command merge_command();
+int run_merge(const Command& c);
 
 Command door_command();
 int run_door(const Command& c);

@@ -179,7 +179,8 @@ const std::vector<Entry>& commands() {
       {lmp::cli::collect_command, lmp::cli::run_collect}, {lmp::cli::plan_command, lmp::cli::run_plan},
       {lmp::cli::train_command, lmp::cli::run_train},     {lmp::cli::eval_command, lmp::cli::run_eval},
       {lmp::cli::weights_command, lmp::cli::run_weights}, {lmp::cli::execute_command, lmp::cli::run_execute},
-      {lmp::cli::experiment_command, lmp::cli::run_experiment}, {lmp::cli::door_command, lmp::cli::run_door},
+      {lmp::cli::experiment_command, lmp::cli::run_experiment}, {lmp::cli::merge_command, lmp::cli::run_merge},
+      {lmp::cli::door_command, lmp::cli::run_door},
       {lmp::cli::baseline_command, lmp::cli::run_baseline}};
   return list;
 }

@@ -10,6 +10,8 @@
 #include <charconv>
 #include <limits>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <lmp/experiment/start_noise.hpp>
@@ -19,11 +21,28 @@
 #include <lmp/planner/budget.hpp>
 #include <lmp/space/bounds.hpp>
 #include <lmp/terrain/heightmap_io.hpp>
+#ifdef LMP_HAVE_MUJOCO
+#include <lmp/sim/execution.hpp>
+#include <lmp/sim/rover.hpp>
+#endif
 
 #include "cli.hpp"
 #include "progress.hpp"
 
 namespace lmp::cli {
+
+#ifdef LMP_HAVE_MUJOCO
+/// The rover driving to each of `states` in turn from the first moved by `noise`.
+inline sim::PlanRun run_rover(sim::RoverSimulator& simulator, std::vector<Pose2<double>> states,
+                              const experiment::StartNoise& noise, Rng& rng) {
+  states.front() = experiment::jittered(states.front(), noise, rng);
+  return sim::execute_waypoints(simulator, states);
+}
+#else
+[[noreturn]] inline void no_mujoco(const Command& c) {
+  c.fail("this lmp was built without MuJoCo, which the rover needs: run scripts/setup, then build again");
+}
+#endif
 
 /// The noise from --position-noise and --heading-noise, by default the setup's
 /// (experiment::rover_start_noise, diffdrive_start_noise).
@@ -76,6 +95,22 @@ inline std::vector<double> numbers(const Command& c, const std::string& option, 
            " comma-separated numbers, got '" + text + "'");
   }
   return values;
+}
+
+/// The shard i/n of --shard: 0 <= i < n.
+inline std::pair<std::size_t, std::size_t> shard_of(const Command& c) {
+  const std::string text = c.text("shard");
+  const auto slash = text.find('/');
+  std::size_t i = 0, n = 0;
+  const auto parse = [&](std::string_view s, std::size_t& v) {
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    return ec == std::errc() && end == s.data() + s.size() && !s.empty();
+  };
+  if (slash == std::string::npos || !parse(std::string_view(text).substr(0, slash), i) ||
+      !parse(std::string_view(text).substr(slash + 1), n) || n == 0 || i >= n) {
+    c.fail("--shard needs i/n with 0 <= i < n, got '" + text + "'");
+  }
+  return {i, n};
 }
 
 /// Where rover plans may go: the map less RoverSetup::map_margin on every side.

@@ -193,10 +193,9 @@ expect_error "execute: zero runs" "--runs must be in [1, " execute_dd --runs 0
 expect_error "execute: negative noise" "--position-noise and --heading-noise must be" execute_dd --position-noise -1
 expect_error "execute: missing plan" "nowhere.json: cannot open" execute_dd --plan "$dir/nowhere.json"
 cmp -s "$dir/run.json" "$dir/keep-run.json" && ok || bad "a failed execute left the existing runs untouched"
-experiment() {
-  "$lmp" experiment paths --setup rover --map "$dir/map.png" --resolution 0.02 --height-scale 0.3 \
-    --weights "$models/rover.safetensors" --pairs 2 --min-distance 1 --time 1000 --iterations 1000 --threads 2 --out "$dir/exp" "$@"
-}
+experiment_options=(experiment paths --setup rover --map "$dir/map.png" --resolution 0.02 --height-scale 0.3
+  --weights "$models/rover.safetensors" --pairs 2 --min-distance 1 --time 1000 --iterations 1000 --threads 2 --out "$dir/exp")
+experiment() { "$lmp" "${experiment_options[@]}" "$@"; }
 rm -rf "$dir/exp"
 expect_success "experiment paths, 2 pairs" experiment
 "$lmp_python" - "$dir/exp/experiment.json" <<'PY' && ok || bad "experiment.json holds Table I and the sub-path analysis"
@@ -214,6 +213,35 @@ assert sum(b["count"] for b in cnn["sub_path_calibration"]) == table["sub_paths"
 assert table["motions"]["count"] == sum(len(p["run"]["segments"]) for p in cnn["paths"] if p["solved"])
 PY
 [[ -s "$dir/exp/subpath-calibration.png" && -s "$dir/exp/paths.png" ]] && ok || bad "experiment wrote its pictures"
+# Resumable and sharded: a run killed with SIGKILL after its first finished pair, run again, and
+# two shards merged from their own directories give the bytes of one uninterrupted run.
+experiment4() { experiment --pairs 4 --threads 1 "$@"; }
+expect_success "experiment paths, 4 pairs" experiment4 --out "$dir/e4"
+"$lmp" "${experiment_options[@]}" --pairs 4 --threads 1 --out "$dir/e4k" >/dev/null 2>&1 &
+victim=$!
+for _ in $(seq 600); do [[ -e "$dir/e4k/pairs/pair-000000.json" ]] && break; sleep 0.1; done
+kill -9 "$victim" 2>/dev/null; wait "$victim" 2>/dev/null
+finished=$(find "$dir/e4k/pairs" -name 'pair-*.json' | wc -l)
+[[ $finished -ge 1 && $finished -lt 4 && ! -e "$dir/e4k/experiment.json" ]] && ok ||
+  bad "experiment: the killed run left 1 to 3 finished pairs and no report (found $finished)"
+expect_success "experiment: the killed run resumes" experiment4 --out "$dir/e4k"
+grep -q "resuming: $finished pairs" "$dir/out" && ok || bad "experiment: the resumed run says what it kept ($(cat "$dir/out"))"
+cmp -s "$dir/e4/experiment.json" "$dir/e4k/experiment.json" && ok || bad "experiment: a resumed run reports what an uninterrupted one does"
+expect_success "experiment: shard 0/2" experiment4 --shard 0/2 --out "$dir/e4s0"
+grep -q "2 of 4 pairs finished" "$dir/out" && [[ ! -e "$dir/e4s0/experiment.json" ]] && ok || bad "experiment: a shard alone writes no report ($(cat "$dir/out"))"
+expect_success "experiment: shard 1/2" experiment4 --shard 1/2 --out "$dir/e4s1"
+expect_error "merge: a shard alone" "2 of 4 pairs are missing (the first: pair 1)" "$lmp" experiment merge --out "$dir/e4s0"
+expect_success "merge: two shards" "$lmp" experiment merge --out "$dir/e4s0" --from "$dir/e4s1"
+cmp -s "$dir/e4/experiment.json" "$dir/e4s0/experiment.json" && ok || bad "experiment: merged shards report what one run does"
+expect_error "experiment: other options into the same directory" '"seed": 0 there, 1 here' experiment4 --seed 1 --out "$dir/e4"
+expect_error "experiment: malformed shard" "--shard needs i/n with 0 <= i < n" experiment4 --shard 2/2 --out "$dir/e4x"
+expect_error "merge: not an experiment" "no parameters.json" "$lmp" experiment merge --out "$dir/nothing"
+expect_success "experiment: shard 0/2 of another seed" experiment --pairs 4 --seed 3 --shard 0/2 --out "$dir/e4o"
+expect_error "merge: another experiment's shard" "holds the pairs of another experiment" "$lmp" experiment merge --out "$dir/e4o" --from "$dir/e4s1"
+expect_error "merge: empty directory name" "--from needs directories separated by commas" "$lmp" experiment merge --out "$dir/e4" --from "$dir/e4s1,"
+echo '{"start": [1, 1], "goal": [2, 2], "trials": {"cnn": {"solved": "yes"}}}' >"$dir/e4s0/pairs/pair-000002.json"
+expect_error "merge: a malformed pair" "pair-000002.json.trials.cnn.solved: expected true or false (remove the file" \
+  "$lmp" experiment merge --out "$dir/e4s0"
 expect_error "experiment: diffdrive" "--setup must be rover" experiment --setup diffdrive
 expect_error "experiment: pairs too far apart" "no start/goal pairs" experiment --min-distance 50
 expect_success "terrain mask.png" "$lmp" terrain --family bumps --size 1 --cells 10 --max-height 0.02 --out "$dir/mask.png"

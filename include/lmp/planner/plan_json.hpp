@@ -132,19 +132,6 @@ struct PlanFile {
 };
 
 namespace detail {
-/// A required member of a JSON object. \throws lmp::Error naming the file and the key.
-inline const nlohmann::json& member(const nlohmann::json& j, const char* key, const std::string& where) {
-  if (!j.is_object()) throw Error(where + ": expected an object");
-  const auto it = j.find(key);
-  if (it == j.end()) throw Error(where + ": missing \"" + key + "\"");
-  return *it;
-}
-inline double finite_number(const nlohmann::json& j, const std::string& where) {
-  if (!j.is_number()) throw Error(where + ": expected a number");
-  const double v = j.get<double>();
-  if (!std::isfinite(v)) throw Error(where + ": not finite");
-  return v;
-}
 /// A list of distinct, non-empty field names.
 inline std::vector<std::string> field_names(const nlohmann::json& j, const char* key, const std::string& where) {
   const auto& list = member(j, key, where);

@@ -1,0 +1,292 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the lmp authors
+
+// lmp experiment paths: the paper's path experiment (random start/goal pairs planned, executed,
+// and the sub-path analysis), resumable and sharded; lmp experiment merge: one report from the
+// pairs of several shards.
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <lmp/experiment/pair_store.hpp>
+#include <lmp/experiment/pairs.hpp>
+#include <lmp/experiment/paths.hpp>
+#include <lmp/experiment/start_noise.hpp>
+#include <lmp/model/geometric_json.hpp>
+#include <lmp/model/geometric_model.hpp>
+#include <lmp/nn/weights.hpp>
+#include <lmp/planner/plan_json.hpp>
+#include <lmp/planner/rrt_star.hpp>
+#include <lmp/random.hpp>
+#include <lmp/robots/rover.hpp>
+#include <lmp/sim/failure.hpp>
+
+#include "commands.hpp"
+#include "progress.hpp"
+#include "runs.hpp"
+
+namespace lmp::cli {
+namespace {
+
+// The experiment's definition, as its pairs' directory and its report record it: everything that
+// decides the pairs and their trials (not the threads or the shard).
+nlohmann::json parameters_of(const Command& c, const Budget& budget) {
+  const auto optional_text = [&](const char* name) { return c.is_set(name) ? nlohmann::json(c.text(name)) : nlohmann::json(nullptr); };
+  return {{"setup", "rover"},
+          {"map", c.text("map")},
+          {"resolution", c.positive("resolution")},
+          {"height_scale", c.positive("height-scale")},
+          {"mask", optional_text("mask")},
+          {"weights", c.text("weights")},
+          {"baseline_parameters", optional_text("baseline")},
+          {"pairs", c.count("pairs", 1'000'000)},
+          {"min_distance", c.positive("min-distance")},
+          {"planning_seconds", std::isfinite(budget.max_wall_seconds) ? nlohmann::json(budget.max_wall_seconds) : nlohmann::json(nullptr)},
+          {"planning_iterations", budget_iterations_json(budget)},
+          {"seed", c.seed("seed")}};
+}
+
+// Stored parameters, checked for what the report needs. \throws lmp::Error naming `where`.
+nlohmann::json checked_parameters(nlohmann::json p, const std::string& where) {
+  const auto need = [&](const char* key, bool ok, const char* what) {
+    if (!p.contains(key) || !ok) throw Error(where + ": \"" + key + "\" must be " + what);
+  };
+  need("map", p.contains("map") && p["map"].is_string(), "the heightmap's file name");
+  for (const char* key : {"resolution", "height_scale"}) {
+    need(key, p.contains(key) && p[key].is_number() && p[key].get<double>() > 0 && std::isfinite(p[key].get<double>()),
+         "a positive number");
+  }
+  need("pairs", p.contains("pairs") && p["pairs"].is_number_unsigned() && p["pairs"].get<std::size_t>() <= 1'000'000,
+       "a count of pairs");
+  need("baseline_parameters", p.contains("baseline_parameters") && (p["baseline_parameters"].is_null() || p["baseline_parameters"].is_string()),
+       "null or a file name");
+  return p;
+}
+
+Heightmap map_of(const nlohmann::json& parameters) {
+  return read_heightmap(parameters["map"].get<std::string>(), {.resolution = parameters["resolution"].get<double>(),
+                                                               .height_scale = parameters["height_scale"].get<double>()});
+}
+
+#ifdef LMP_HAVE_MUJOCO
+// The mask from --mask, within the rover's margin.
+experiment::Mask read_mask(const Command& c, const Heightmap& map) {
+  const experiment::Mask inside = experiment::inside_margin(map, RoverSetup::map_margin);
+  if (!c.is_set("mask")) return inside;
+  return experiment::restricted(inside, read_png(c.text("mask")), "--mask " + c.text("mask"));
+}
+
+// Plans from start to goal with `model` (RRT*, survival risk, the rover's tau and range) and,
+// when it finds a path, drives it in the simulator from a start moved by `noise`.
+template <class Model>
+experiment::PathTrial plan_and_run(const Model& model, const Heightmap& map, sim::RoverSimulator& simulator,
+                                   const Eigen::Vector2d& start, const Eigen::Vector2d& goal, double heading,
+                                   const Budget& budget, std::uint64_t seed, Rng noise) {
+  using Setup = RoverSetup;
+  RrtStar<Setup::Space, Model, SurvivalRisk> planner(Setup::Space(rover_planning_box(map)), model, {},
+      {.range = Setup::range, .tau = Setup::tau, .seed = seed, .budget = budget});
+  return experiment::path_trial(planner.solve(start, {goal, Setup::goal_tolerance}), [&](const auto& plan) {
+    std::vector<Pose2<double>> states;
+    for (const auto& p : plan.states) states.push_back({p.x(), p.y(), heading});
+    return run_rover(simulator, states, experiment::rover_start_noise, noise);
+  });
+}
+#endif
+
+// One model's report as JSON, its pictures written into `dir` with names starting `prefix`.
+nlohmann::json model_report(const std::vector<experiment::PathTrial>& trials, const Heightmap& map,
+                            const std::filesystem::path& dir, const std::string& prefix, const std::string& name) {
+  const experiment::PathReport r = experiment::analyse(trials);
+  const auto pictures = experiment::path_pictures(r, trials, map);
+  write_png(dir / (prefix + "subpath-calibration.png"), pictures.calibration);
+  if (pictures.durations) write_png(dir / (prefix + "subpath-duration.png"), *pictures.durations);
+  write_png(dir / (prefix + "paths.png"), pictures.paths);
+  const nlohmann::json j = experiment::report_json(r, trials, sim::failure_names);
+  const auto& t = j["table_1"];
+  std::cout << name << ": " << r.solved << " of " << r.trials << " pairs solved, executed success "
+            << 100 * r.executed_success_rate() << "%; AUC motions " << t["motions"]["auc"] << " (" << r.motions.count
+            << "), paths " << t["paths"]["auc"] << " (" << r.paths.count << "), sub-paths " << t["sub_paths"]["auc"] << " ("
+            << r.sub_paths.count << "); sub-path ECE " << r.sub_path_ece << ", worst gap in bins of >= 50: "
+            << r.sub_path_worst_gap << "\n";
+  return j;
+}
+
+// Writes experiment.json and the pictures into `dir` if every pair is in `store`; else says how
+// many are missing. Returns whether it wrote the report.
+bool write_report_if_complete(const experiment::PairStore& store, const nlohmann::json& parameters,
+                              const std::filesystem::path& dir) {
+  const std::size_t n = parameters["pairs"].get<std::size_t>();
+  if (const auto missing = store.missing(n); !missing.empty()) {
+    std::cout << n - missing.size() << " of " << n << " pairs finished in " << store.directory().string()
+              << "; the report follows when every shard has run (the last one writes it, or lmp experiment merge)\n";
+    return false;
+  }
+  const Heightmap map = map_of(parameters);
+  std::vector<experiment::PathTrial> cnn, geometric;
+  nlohmann::json pair_list = nlohmann::json::array();
+  const bool baseline = !parameters["baseline_parameters"].is_null();
+  for (std::size_t i = 0; i < n; ++i) {
+    const experiment::PairResult r = *store.load(i, sim::failure_names);
+    const auto trial = [&](const char* model) {
+      const auto it = r.trials.find(model);
+      if (it == r.trials.end()) throw Error(store.file(i).string() + ": has no trial of the " + model + " model");
+      return it->second;
+    };
+    pair_list.push_back({{"start", {r.start.x(), r.start.y()}}, {"goal", {r.goal.x(), r.goal.y()}}});
+    cnn.push_back(trial("cnn"));
+    if (baseline) geometric.push_back(trial("geometric"));
+  }
+  nlohmann::json report = parameters;
+  report["start_goal_pairs"] = pair_list;
+  report["cnn"] = model_report(cnn, map, dir, "", "CNN");
+  if (baseline) report["geometric"] = model_report(geometric, map, dir, "geometric-", "geometric baseline");
+  write_json(dir / "experiment.json", report);
+  std::cout << "wrote " << dir.string() << "/experiment.json and the pictures\n";
+  return true;
+}
+
+}  // namespace
+
+Command experiment_command() {
+  Command c("experiment paths",
+            "The paper's path experiment (Sec. V-A): random start/goal pairs inside a mask, each\n"
+            "planned with RRT* (survival risk, tau 0.5, range 0.45 m, heading fixed towards the goal)\n"
+            "and executed in MuJoCo; reports Table I (counts and AUC of single motions, paths and\n"
+            "sub-paths), the executed success rate, the sub-path calibration and the predicted vs\n"
+            "measured durations (3 s bins), as JSON and PNG.\n"
+            "Each finished pair is kept in OUT/pairs: an interrupted run resumes where it stopped\n"
+            "(run it again with the same options), and shards (--shard i/n, e.g. one per machine\n"
+            "under GNU parallel or a Slurm array) run their pairs into the same directory or into\n"
+            "their own, merged by lmp experiment merge.");
+  c.required("setup", "rover", "robot and model setup (rover)")
+      .required("map", "FILE.{png,npy}", "heightmap")
+      .required("resolution", "M", "metres per cell of the heightmap")
+      .option("height-scale", "M", "PNG only: metres at the largest grey value", "1")
+      .option("mask", "FILE.png", "starts and goals where non-zero, the map's size (default: all but 0.7 m)")
+      .option("weights", "W.safetensors", "the rover's network", "models/rover.safetensors")
+      .option("baseline", "MODEL.json", "also plan and run every pair with this geometric baseline (lmp baseline)")
+      .option("pairs", "N", "start/goal pairs", "100")
+      .option("min-distance", "M", "least distance between start and goal", "3")
+      .option("time", "S", "planning time per pair, seconds (none with --iterations alone)", "10")
+      .option("iterations", "N", "planning iterations per pair (default: none; alone: reproducible plans)")
+      .option("threads", "T", "pairs planned and executed at once", "1")
+      .option("seed", "N", "random seed of the pairs and planners", "0")
+      .option("shard", "i/n", "run only the pairs k with k mod n = i", "0/1")
+      .required("out", "DIR", "directory for experiment.json, the pictures and the finished pairs (DIR/pairs)");
+  return c;
+}
+
+int run_experiment(const Command& c) {
+  if (c.text("setup") != "rover") c.fail("--setup must be rover (the differential drive has lmp experiment door)");
+  const Budget budget = planning_budget(c);
+  const nlohmann::json parameters = parameters_of(c, budget);
+#ifndef LMP_HAVE_MUJOCO
+  no_mujoco(c);
+#else
+  using Setup = RoverSetup;
+  const auto [shard, shards] = shard_of(c);
+  auto map = std::make_shared<const Heightmap>(read_map(c));
+  const auto allowed = read_mask(c, *map);
+  auto net = std::make_shared<Setup::Net>();
+  nn::load_weights(*net, c.text("weights"));
+  std::optional<GeometricParameters> baseline;
+  std::shared_ptr<const TraversabilityMaps> traversability;
+  if (c.is_set("baseline")) {
+    baseline = read_geometric_parameters(c.text("baseline"));
+    traversability = std::make_shared<const TraversabilityMaps>(*map, baseline->footprint_radius);
+  }
+  const std::size_t n = parameters["pairs"].get<std::size_t>();
+  const int threads = int(c.count("threads", 256));
+  const std::uint64_t seed = c.seed("seed");
+  Rng rng(seed);
+  const auto pairs = experiment::random_pairs(*map, allowed, n, c.positive("min-distance"), rng);
+
+  const std::filesystem::path dir = c.text("out");
+  const experiment::PairStore store(dir / "pairs", parameters);
+  std::vector<std::size_t> todo;
+  for (std::size_t i = shard; i < n; i += shards) {
+    if (!store.has(i)) todo.push_back(i);
+  }
+  if (todo.size() < (n - shard + shards - 1) / shards) {
+    std::cout << "resuming: " << (n - shard + shards - 1) / shards - todo.size() << " pairs of this shard already in "
+              << store.directory().string() << "\n";
+  }
+  ProgressBar bar("pairs", todo.size());
+  parallel_for(todo.size(), threads, [&] { return std::make_unique<sim::RoverSimulator>(*map); },
+               [&](std::size_t k, std::unique_ptr<sim::RoverSimulator>& simulator) {
+                 const std::size_t i = todo[k];
+                 const auto& [start, goal] = pairs[i];
+                 const double heading = std::atan2(goal.y() - start.y(), goal.x() - start.x());  // facing the goal
+                 const Rng noise(derive_seed(seed, i));  // the same start for both models
+                 experiment::PairResult result{start, goal, {}};
+                 result.trials["cnn"] = plan_and_run(Setup::Model(net, map, Setup::geometry, {.heading = heading}), *map,
+                                                     *simulator, start, goal, heading, budget, seed + i, noise);
+                 if (baseline) {
+                   result.trials["geometric"] = plan_and_run(GeometricModel(traversability, *baseline, heading), *map,
+                                                             *simulator, start, goal, heading, budget, seed + i, noise);
+                 }
+                 store.save(i, result, sim::failure_names);
+               },
+               [&](std::size_t) { bar.add(1); });
+  bar.finish();
+  write_report_if_complete(store, parameters, dir);
+  return 0;
+#endif
+}
+
+Command merge_command() {
+  Command c("experiment merge",
+            "Merges the finished pairs of lmp experiment paths shards run into separate directories\n"
+            "(e.g. on machines without a shared disk) into OUT/pairs, checking that they are of the\n"
+            "same experiment, and writes the report once every pair is there.");
+  c.required("out", "DIR", "the experiment's directory (lmp experiment paths --out), receives the report")
+      .option("from", "DIR,DIR,...", "other shards' output directories whose pairs to copy into DIR/pairs");
+  return c;
+}
+
+int run_merge(const Command& c) {
+  const std::filesystem::path dir = c.text("out");
+  std::vector<std::filesystem::path> sources;
+  if (c.is_set("from")) {
+    const std::string list = c.text("from");
+    for (std::size_t begin = 0; begin <= list.size();) {
+      const std::size_t end = std::min(list.find(',', begin), list.size());
+      if (end == begin) c.fail("--from needs directories separated by commas, got '" + list + "'");
+      sources.emplace_back(list.substr(begin, end - begin));
+      begin = end + 1;
+    }
+  }
+  // The experiment's parameters: DIR's own, else the first shard's.
+  const std::filesystem::path defining =
+      std::filesystem::exists(dir / "pairs" / "parameters.json") || sources.empty() ? dir / "pairs" : sources.front() / "pairs";
+  const nlohmann::json parameters =
+      checked_parameters(experiment::PairStore::read_parameters(defining), (defining / "parameters.json").string());
+  const experiment::PairStore store(dir / "pairs", parameters);
+  const std::size_t n = parameters["pairs"].get<std::size_t>();
+  std::size_t copied = 0;
+  for (const auto& source : sources) {
+    if (experiment::PairStore::read_parameters(source / "pairs") != parameters) {
+      c.fail(source.string() + " holds the pairs of another experiment than " + defining.string());
+    }
+    const experiment::PairStore shard(source / "pairs", parameters);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (store.has(i)) continue;
+      if (const auto r = shard.load(i, sim::failure_names)) store.save(i, *r, sim::failure_names), ++copied;
+    }
+  }
+  if (!sources.empty()) std::cout << "copied " << copied << " pairs into " << store.directory().string() << "\n";
+  if (!write_report_if_complete(store, parameters, dir)) {
+    const auto missing = store.missing(n);
+    c.fail(std::to_string(missing.size()) + " of " + std::to_string(n) + " pairs are missing (the first: pair " +
+           std::to_string(missing.front()) + "): run the shards that hold them, or give their directories with --from");
+  }
+  return 0;
+}
+
+}  // namespace lmp::cli
