@@ -134,7 +134,10 @@ def main():
     options = {k: v for k, v in vars(a).items() if k not in ("threads", "device")}
     best, best_loss, since, first = None, float("inf"), 0, 1
     if os.path.exists(checkpoint):
-        state = torch.load(checkpoint, map_location=a.device)
+        try:
+            state = torch.load(checkpoint, map_location=a.device)
+        except Exception as e:  # noqa: BLE001 (whatever the file holds)
+            sys.exit(f"train_torch.py: {checkpoint} does not read ({e}); remove it to start again")
         if state["options"] != options:
             sys.exit(f"train_torch.py: {checkpoint} is of a run with other options ({state['options']}); "
                      "remove it to start again")

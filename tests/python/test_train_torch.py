@@ -9,6 +9,7 @@ import struct
 import subprocess
 import sys
 import tempfile
+import time
 
 import numpy as np
 import torch
@@ -35,8 +36,9 @@ def test_trains_on_an_lmp_dataset_and_lmp_loads_the_result():
         data, weights = os.path.join(tmp, "data"), os.path.join(tmp, "torch.safetensors")
         subprocess.run([cli, "collect", "--setup", "diffdrive", "--terrains", "3", "--motions", "6000", "--seed", "4",
                         "--threads", "2", "--out", data], check=True, capture_output=True)
-        r = subprocess.run([sys.executable, os.path.join(ROOT, "python", "train_torch.py"), "--data", data, "--out", weights,
-                            "--epochs", "2", "--seed", "1"], check=True, capture_output=True, text=True)
+        train = [sys.executable, os.path.join(ROOT, "python", "train_torch.py"), "--data", data, "--epochs", "2", "--seed", "1",
+                 "--threads", "1"]  # one thread: the same bytes every run
+        r = subprocess.run(train + ["--out", weights], check=True, capture_output=True, text=True)
         auc = float(re.search(r"evaluation AUC ([0-9.]+)", r.stdout).group(1))
         assert auc > 0.8, r.stdout  # an untrained network scores about 0.5
         network = lmp.Network("diffdrive", weights)  # lmp reads it
@@ -58,3 +60,20 @@ def test_trains_on_an_lmp_dataset_and_lmp_loads_the_result():
         net.motion_scale = torch.tensor([12.5, 1.0])
         theirs = lmp_nets.predict(net, patches, motions)
         assert np.abs(ours - theirs).max() < 1e-5
+
+        # Killed (SIGKILL) once its first epoch is saved, run again: it resumes at epoch 2 and
+        # writes the bytes of the uninterrupted run.
+        resumed = os.path.join(tmp, "resumed.safetensors")
+        victim = subprocess.Popen(train + ["--out", resumed], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        while victim.poll() is None and not os.path.exists(resumed + ".checkpoint"):
+            time.sleep(0.05)
+        victim.kill()
+        victim.wait()
+        assert os.path.exists(resumed + ".checkpoint") and not os.path.exists(resumed)
+        r = subprocess.run(train + ["--out", resumed], check=True, capture_output=True, text=True)
+        assert "resuming after epoch 1" in r.stdout and "epoch 1:" not in r.stdout, r.stdout
+        assert open(resumed, "rb").read() == open(weights, "rb").read()
+        assert not os.path.exists(resumed + ".checkpoint")
+        open(resumed + ".checkpoint", "wb").write(open(os.path.join(tmp, "data", "dataset.json"), "rb").read())
+        bad = subprocess.run(train + ["--out", resumed], capture_output=True, text=True)
+        assert bad.returncode != 0 and "does not read" in bad.stderr and "Traceback" not in bad.stderr, bad.stderr
