@@ -26,6 +26,10 @@
 #include <lmp/robots/diffdrive.hpp>
 #include <lmp/robots/rover.hpp>
 #include <lmp/sim/diffdrive.hpp>
+#include <lmp/sim/failure.hpp>
+#ifdef LMP_HAVE_MUJOCO
+#include <lmp/sim/rover.hpp>
+#endif
 #include <lmp/terrain/heightmap_io.hpp>
 #include <lmp/terrain/patch.hpp>
 #include <lmp/terrain/terrain_families.hpp>
@@ -222,32 +226,73 @@ py::dict plan(const Network& network, std::shared_ptr<const lmp::Heightmap> map,
   return out;
 }
 
-// Runs controls [n, 2] (v, omega, each held 1 s) from a start pose in the differential drive's
-// simulator: per motion, success and duration (up to a contact), until the first contact.
-py::dict simulate_diffdrive(const lmp::Heightmap& map, std::vector<double> start, const py::handle& controls) {
-  if (start.size() != 3) throw py::value_error("start must be (x, y, theta)");
-  for (const double v : start) {
-    if (!std::isfinite(v)) throw py::value_error("start: not finite");
-  }
-  const auto u = real_array<double>(controls, "controls", {-1, 2});
-  require_finite(u, "controls");
-  std::vector<lmp::Twist> twists;
-  for (py::ssize_t i = 0; i < u.shape(0); ++i) twists.push_back({u.at(i, 0), u.at(i, 1)});
-  lmp::sim::PlanRun run;
-  {
-    py::gil_scoped_release release;
-    const lmp::sim::DiffDriveSimulator simulator(map);
-    run = lmp::sim::execute_controls(simulator, {start[0], start[1], start[2]}, twists, lmp::UnicycleLimits{}.duration);
-  }
+// A run as Python sees it: success, and per motion that ran its success, duration, failure
+// (the name) and end pose.
+py::dict run_dict(const lmp::sim::PlanRun& run) {
   std::vector<bool> success;
   std::vector<double> seconds;
-  for (const auto& s : run.segments) success.push_back(s.success), seconds.push_back(s.duration);
+  std::vector<std::string> failures;
+  py::array_t<double> ends({py::ssize_t(run.segments.size()), py::ssize_t(3)});
+  for (std::size_t k = 0; k < run.segments.size(); ++k) {
+    const auto& s = run.segments[k];
+    success.push_back(s.success), seconds.push_back(s.duration), failures.emplace_back(lmp::sim::failure_names.at(std::size_t(s.failure)));
+    const auto row = py::ssize_t(k);
+    ends.mutable_at(row, 0) = s.end.x, ends.mutable_at(row, 1) = s.end.y, ends.mutable_at(row, 2) = s.end.theta;
+  }
   py::dict out;
   out["success"] = run.success();
   out["motions_success"] = success;
   out["motions_duration"] = seconds;
+  out["motions_failure"] = failures;
+  out["motions_end"] = ends;
   return out;
 }
+
+lmp::Pose2<double> start_pose(const std::vector<double>& start, const lmp::Heightmap& map) {
+  if (start.size() != 3) throw py::value_error("start must be (x, y, theta)");
+  for (const double v : start) {
+    if (!std::isfinite(v)) throw py::value_error("start: not finite");
+  }
+  if (!map.contains(start[0], start[1])) throw lmp::Error("start lies off the map");
+  return {start[0], start[1], start[2]};
+}
+
+// Runs controls [n, 2] (v, omega, each held 1 s) from a start pose in the differential drive's
+// simulator, until the first contact.
+py::dict simulate_diffdrive(const lmp::Heightmap& map, const std::vector<double>& start, const py::handle& controls) {
+  const lmp::Pose2<double> from = start_pose(start, map);
+  const auto u = real_array<double>(controls, "controls", {-1, 2});
+  require_finite(u, "controls");
+  std::vector<lmp::Twist> twists;
+  for (py::ssize_t i = 0; i < u.shape(0); ++i) twists.push_back({u.at(i, 0), u.at(i, 1)});
+  const auto run = [&] {
+    py::gil_scoped_release release;
+    const lmp::sim::DiffDriveSimulator simulator(map);
+    return lmp::sim::execute_controls(simulator, from, twists, lmp::UnicycleLimits{}.duration);
+  }();
+  return run_dict(run);
+}
+
+#ifdef LMP_HAVE_MUJOCO
+// Settles the rover (MuJoCo) at states [0] and drives it to each of states [1:] in turn, until
+// the first failure.
+py::dict simulate_rover(const lmp::Heightmap& map, const py::handle& states) {
+  const auto q = real_array<double>(states, "states", {-1, 3});
+  require_finite(q, "states");
+  if (q.shape(0) < 2) throw py::value_error("states: needs the start and at least one waypoint");
+  std::vector<lmp::Pose2<double>> poses;
+  for (py::ssize_t i = 0; i < q.shape(0); ++i) {
+    if (!map.contains(q.at(i, 0), q.at(i, 1))) throw lmp::Error("states[" + std::to_string(i) + "] lies off the map");
+    poses.push_back({q.at(i, 0), q.at(i, 1), q.at(i, 2)});
+  }
+  const auto run = [&] {
+    py::gil_scoped_release release;
+    lmp::sim::RoverSimulator simulator(map);
+    return lmp::sim::execute_waypoints(simulator, poses);
+  }();
+  return run_dict(run);
+}
+#endif
 
 // A dataset: its manifest's facts, the records as numpy columns, and their patches on demand.
 class Dataset {
@@ -399,7 +444,13 @@ PYBIND11_MODULE(lmp, m) {
         "Plans from start (x, y, theta) to goal (x, y) with the network's setup (rover: RRT*, diffdrive: SST); "
         "a dict with solved, states [n, 3], p_success, regression, success_probability, cost (and controls).");
   m.def("simulate_diffdrive", &simulate_diffdrive, py::arg("map"), py::arg("start"), py::arg("controls"),
-        "Runs controls [n, 2] (v, omega; 1 s each) in the differential drive's simulator.");
+        "Runs controls [n, 2] (v, omega; 1 s each) in the differential drive's simulator: a dict with success and, "
+        "per motion that ran, motions_success, motions_duration, motions_failure, motions_end [k, 3].");
+#ifdef LMP_HAVE_MUJOCO
+  m.def("simulate_rover", &simulate_rover, py::arg("map"), py::arg("states"),
+        "Drives the rover (MuJoCo) from states[0] to each of states[1:] (x, y, theta) in turn; the dict of "
+        "simulate_diffdrive.");
+#endif
 
   py::class_<Dataset>(m, "Dataset", "An lmp dataset directory (lmp collect).")
       .def(py::init<const std::string&>(), py::arg("path"))

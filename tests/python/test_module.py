@@ -126,7 +126,10 @@ def test_plans_are_feasible_and_run_in_the_simulator():
     assert all(p > 0.98 for p in plan["p_success"])  # tau
     assert np.hypot(*(plan["states"][-1, :2] - (4, 2))) <= 0.1
     run = lmp.simulate_diffdrive(door, plan["states"][0], plan["controls"])
-    assert len(run["motions_success"]) >= 1
+    assert 1 <= len(run["motions_success"]) == len(run["motions_failure"]) == run["motions_end"].shape[0]
+    assert run["success"] == all(run["motions_success"]) and run["motions_failure"][0] in ("none", "contact")
+    with pytest.raises(lmp.Error, match="start lies off the map"):
+        lmp.simulate_diffdrive(door, (-1.0, 0.0, 0.0), plan["controls"])
     rover = lmp.Network("rover", os.path.join(MODELS, "rover.safetensors"))
     terrain = lmp.generate_terrain("bumps", size=4, cells=200, max_height=0.1, seed=3)
     r = lmp.plan(rover, terrain, (1.0, 1.0, 0.0), (2.5, 2.5), iterations=600, seed=1)
@@ -135,6 +138,27 @@ def test_plans_are_feasible_and_run_in_the_simulator():
         lmp.plan(rover, terrain, (0.1, 1.0, 0.0), (2.5, 2.5), iterations=10)
     with pytest.raises(ValueError, match="start: not finite"):
         lmp.plan(rover, terrain, (np.nan, 1.0, 0.0), (2.5, 2.5), iterations=10)
+
+
+def test_rover_runs_in_mujoco():
+    # On flat ground the rover reaches two waypoints 40 cm apart, ending within 5 cm of each;
+    # into a 0.5 m wall it does not.
+    flat = lmp.Heightmap(np.zeros((150, 150), dtype=np.float32), 0.02)
+    run = lmp.simulate_rover(flat, [(1.0, 1.5, 0.0), (1.4, 1.5, 0.0), (1.4, 1.9, 1.57)])
+    assert run["success"] and run["motions_success"] == [True, True], run
+    assert np.hypot(*(run["motions_end"][:, :2] - [(1.4, 1.5), (1.4, 1.9)]).T).max() < 0.05
+    assert all(0 < d < 10 for d in run["motions_duration"])
+    heights = np.zeros((150, 150), dtype=np.float32)
+    heights[:, 80:] = 0.5
+    wall = lmp.Heightmap(heights, 0.02)
+    run = lmp.simulate_rover(wall, [(1.2, 1.5, 0.0), (1.75, 1.5, 0.0)])
+    assert not run["success"] and run["motions_failure"][-1] != "none", run
+    with pytest.raises(ValueError, match="states: non-finite value"):
+        lmp.simulate_rover(flat, [(1.0, 1.5, 0.0), (np.nan, 1.5, 0.0)])
+    with pytest.raises(lmp.Error, match=r"states\[1\] lies off the map"):
+        lmp.simulate_rover(flat, [(1.0, 1.5, 0.0), (9.0, 1.5, 0.0)])
+    with pytest.raises(ValueError, match="at least one waypoint"):
+        lmp.simulate_rover(flat, [(1.0, 1.5, 0.0)])
 
 
 def test_planning_releases_the_gil():
