@@ -42,7 +42,9 @@ find_package(mujoco QUIET)
 if(mujoco_FOUND)
   add_executable(lmp_tests_mujoco sim/rover_test.cpp sim/diffdrive_mujoco_test.cpp)
   target_link_libraries(lmp_tests_mujoco PRIVATE lmp::lmp lmp_warnings lmp_test_main mujoco::mujoco)
-  add_test(NAME "sim: MuJoCo rover and diffdrive cross-check" COMMAND lmp_tests_mujoco)
+  add_test(NAME "sim: MuJoCo rover and diffdrive cross-check" COMMAND lmp_tests_mujoco --test-case-exclude=rover\ easy*)
+  # 400 simulated motions: a test of its own, to run beside the others.
+  add_test(NAME "sim: the rover succeeds on easy ground" COMMAND lmp_tests_mujoco --test-case=rover\ easy*)
 else()
   # Without MuJoCo the test is still listed, as skipped, so that a build that lost it shows.
   add_test(NAME "sim: MuJoCo rover and diffdrive cross-check"

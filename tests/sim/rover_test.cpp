@@ -5,8 +5,11 @@
 // Built only when MuJoCo is found (its own executable: only this test links MuJoCo).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
+#include <lmp/random.hpp>
 #include <lmp/sim/rover.hpp>
 
 namespace {
@@ -71,4 +74,33 @@ TEST_CASE("rover: the same start and target give the same outcome; off-map start
   CHECK(oa.duration == ob.duration);
   CHECK(oa.end == ob.end);
   CHECK_THROWS_AS((void)a.settle({-1, 2, 0}), lmp::Error);
+}
+
+// Path failures should come from the terrain, not from the controller: the line-tracking rover
+// (of the SE(2) setup) succeeds on easy ground, and arrives heading along its line.
+TEST_CASE("rover easy ground: along_line succeeds in >= 99.5% of 400 motions on flat ground and slopes up to 10 degrees") {
+  lmp::sim::RoverParameters p;
+  p.steering = lmp::sim::RoverSteering::along_line;
+  int motions = 0, successes = 0;
+  std::vector<double> flat_heading_errors;
+  for (const double degrees : {0.0, 2.5, 5.0, 7.5, 10.0}) {
+    const double slope = std::tan(degrees * M_PI / 180);
+    const auto map = map_of([&](double x, double y) { return slope * (0.6 * x + 0.8 * y); });
+    lmp::sim::RoverSimulator sim(map, p);
+    lmp::Rng rng(11 + std::uint64_t(degrees * 10));
+    for (int i = 0; i < (degrees == 0 ? 200 : 50); ++i) {
+      const auto s = sim.settle({lmp::uniform(rng, 1.5, 3.5), lmp::uniform(rng, 1.5, 3.5), lmp::uniform(rng, -M_PI, M_PI)});
+      const double d = lmp::uniform(rng, 0.15, 0.5), a = lmp::uniform(rng, -M_PI, M_PI);
+      const Eigen::Vector2d target = s.position() + d * Eigen::Vector2d(std::cos(s.theta + a), std::sin(s.theta + a));
+      const auto o = sim.drive_to(target);
+      ++motions, successes += o.success;
+      if (degrees == 0 && o.success) {
+        flat_heading_errors.push_back(std::abs(lmp::angle_difference(o.end.theta, std::atan2(target.y() - s.y, target.x() - s.x))));
+      }
+    }
+  }
+  CAPTURE(motions);
+  CHECK(successes >= 398);  // >= 99.5%
+  std::nth_element(flat_heading_errors.begin(), flat_heading_errors.begin() + 100, flat_heading_errors.end());
+  CHECK(flat_heading_errors[100] < 5 * M_PI / 180);  // the median; towards_target: 15 degrees
 }

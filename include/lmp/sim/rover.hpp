@@ -13,6 +13,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <lmp/error.hpp>
@@ -23,6 +24,17 @@
 
 namespace lmp::sim {
 
+/// How the rover steers to a target.
+enum class RoverSteering {
+  /// Turns in place while it faces more than `turn_in_place` away from the target, else drives
+  /// at it: the arrival heading varies (the controller of data/rover and the fixed-heading setup).
+  towards_target,
+  /// Turns in place until it faces the target within `align`, then tracks the line from there to
+  /// the target (backing up along it after an overshoot), so that it arrives heading along that
+  /// line: a heading a planner can predict (within a few degrees on flat ground).
+  along_line,
+};
+
 /// The rover, its controller and the outcome rules (after ../shared/SIMULATION-NOTES.md: a
 /// Pioneer-3AT-like skid-steer rover, P controller at 50 Hz, success within 5 cm).
 struct RoverParameters {
@@ -31,7 +43,11 @@ struct RoverParameters {
   double timeout = 10.0;          ///< s per motion
   double tolerance = 0.05;        ///< m: success
   double max_speed = 0.3;         ///< m/s
-  double turn_in_place = 0.35;    ///< rad of heading error above which the rover only turns
+  RoverSteering steering = RoverSteering::towards_target;
+  double turn_in_place = 0.35;    ///< rad of heading error above which the rover (again) turns in place
+  double align = 0.05;            ///< along_line: rad, it turns in place until it faces the target this well
+  double lookahead = 0.15;        ///< along_line: m, it steers back onto the line this far ahead
+  double min_turn_rate = 0.6;     ///< along_line: rad/s commanded at least while turning in place
   double heading_gain = 2.0;      ///< rad/s per rad of heading error
   double distance_gain = 1.5;     ///< m/s per m to go
   double yaw_compensation = 3.0;  ///< skid-steer wheels slip: command this many times the turn rate
@@ -130,12 +146,14 @@ class RoverSimulator {
     return pose();
   }
 
-  /// Drives from where the rover stands to the world point `target`.
+  /// Drives from where the rover stands to the world point `target`, steering as
+  /// RoverParameters::steering says.
   RoverOutcome drive_to(const Eigen::Vector2d& target) {
     RoverOutcome out;
     const int control_every = std::max(1, int(std::lround(0.02 / p_.timestep)));  // 50 Hz
     Pose2<double> anchor = pose();
     double anchor_time = 0;
+    Steering steering{.turning = true, .from = anchor.position(), .along = {1, 0}};
     for (int step = 0;; ++step) {
       const double t = step * p_.timestep;
       const Pose2<double> q = pose();
@@ -153,9 +171,7 @@ class RoverSimulator {
         anchor = q, anchor_time = t;
       }
       if (step % control_every == 0) {
-        const double error = angle_difference(q.theta, std::atan2(to_go.y(), to_go.x()));
-        const double omega = p_.heading_gain * error;
-        const double v = std::abs(error) > p_.turn_in_place ? 0.0 : std::min(p_.max_speed, p_.distance_gain * to_go.norm());
+        const auto [v, omega] = p_.steering == RoverSteering::along_line ? steer_along_line(steering, q, to_go) : steer_towards(q, to_go);
         set_wheels(v, omega * p_.yaw_compensation);
       }
       mj_step(model_, data_);
@@ -172,6 +188,42 @@ class RoverSimulator {
   [[nodiscard]] double up_z() const { return data_->xmat[9 * chassis_ + 8]; }
 
  private:
+  struct Steering {
+    bool turning = true;
+    Eigen::Vector2d from, along;  ///< the line tracked: its start and direction
+  };
+
+  // (v, omega) of RoverSteering::towards_target.
+  [[nodiscard]] std::pair<double, double> steer_towards(const Pose2<double>& q, const Eigen::Vector2d& to_go) const {
+    const double error = angle_difference(q.theta, std::atan2(to_go.y(), to_go.x()));
+    const double v = std::abs(error) > p_.turn_in_place ? 0.0 : std::min(p_.max_speed, p_.distance_gain * to_go.norm());
+    return {v, p_.heading_gain * error};
+  }
+
+  // (v, omega) of RoverSteering::along_line.
+  [[nodiscard]] std::pair<double, double> steer_along_line(Steering& s, const Pose2<double>& q, const Eigen::Vector2d& to_go) const {
+    const double facing = angle_difference(q.theta, std::atan2(to_go.y(), to_go.x()));
+    if (s.turning && std::abs(facing) <= p_.align) {
+      s.turning = false;
+      s.from = q.position(), s.along = to_go.normalized();
+    }
+    if (!s.turning) {
+      const Eigen::Vector2d left(-s.along.y(), s.along.x());
+      const double remaining = to_go.dot(s.along), offset = (q.position() - s.from).dot(left);
+      const double forward = remaining >= 0 ? 1 : -1;  // backing up after an overshoot
+      const double off_course = std::abs(angle_difference(forward > 0 ? 0.0 : M_PI, facing));
+      if (off_course > p_.turn_in_place && (to_go.norm() > p_.lookahead || std::abs(offset) > p_.tolerance)) {
+        s.turning = true;  // strayed: face the target again and track a new line
+      } else {
+        // Back onto the line a lookahead further on (steering the other way when reversing).
+        const double line = std::atan2(s.along.y(), s.along.x());
+        const double error = angle_difference(q.theta, line - forward * std::atan2(offset, p_.lookahead));
+        return {std::clamp(p_.distance_gain * remaining, -p_.max_speed, p_.max_speed), p_.heading_gain * error};
+      }
+    }
+    return {0.0, std::copysign(std::max(p_.min_turn_rate, p_.heading_gain * std::abs(facing)), facing)};
+  }
+
   void set_wheels(double v, double omega) {
     const double left = (v - omega * 0.2) / 0.11, right = (v + omega * 0.2) / 0.11;  // track 0.4 m, radius 0.11 m
     data_->ctrl[0] = left, data_->ctrl[2] = left, data_->ctrl[1] = right, data_->ctrl[3] = right;
