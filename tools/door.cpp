@@ -29,9 +29,10 @@ namespace lmp::cli {
 Command door_command() {
   Command c("experiment door",
             "The differential drive's door experiment (Sec. V-B): SST plans with the learned model\n"
-            "through a door, each executed many times in the kinematic simulator from a noisy start;\n"
-            "reports predicted against observed success and which side of the opening the plans\n"
-            "keep to (the robot's arm is on its right).");
+            "through a door, each executed many times in the kinematic simulator from a noisy start,\n"
+            "tracked with feedback and, on the same starts, replayed open loop; reports predicted\n"
+            "against observed success of both and which side of the opening the plans keep to (the\n"
+            "robot's arm is on its right).");
   c.option("map", "FILE.{png,npy}", "heightmap with the door", "maps/door.png")
       .option("resolution", "M", "metres per cell of the heightmap", "0.00625")
       .option("height-scale", "M", "PNG only: metres at the largest grey value", "0.2")
@@ -68,22 +69,22 @@ int run_door(const Command& c) {
   const sim::DiffDriveSimulator simulator(*map);
   const Setup::Model model(net, map, Setup::geometry);
   const Setup::System system(Setup::Space(Box<double, 2>(map->origin(), map->origin() + map->extent()), Setup::heading_weight));
-  std::vector<experiment::DoorTrial> trials(n);
+  std::vector<experiment::DoorTrial> trials(n), open_loop(n);  // closed-loop runs, and open-loop ones from the same starts
   ProgressBar bar("plans", n);
   parallel_for(n, threads, [] { return 0; }, [&](std::size_t i, int) {
     Sst<Setup::System, Setup::Model, EdgeCount> sst(system, model, {},
                                                     {.tau = Setup::tau, .seed = seed + i, .budget = budget});
     const auto plan = sst.solve({start[0], start[1], start[2]}, {{goal[0], goal[1], 0}, Setup::goal_tolerance});
-    trials[i] = experiment::door_trial(plan, {door[0], door[1]}, runs, [&](std::size_t r) {
-      Rng rng(derive_seed(seed, i * runs + r));
-      return sim::execute_controls(simulator, experiment::jittered(plan.states.front(), noise, rng), plan.controls,
-                                   UnicycleLimits{}.duration)
-          .success();
-    });
+    for (const Execution e : {Execution::closed_loop, Execution::open_loop}) {
+      (e == Execution::closed_loop ? trials : open_loop)[i] = experiment::door_trial(plan, {door[0], door[1]}, runs, [&](std::size_t r) {
+        Rng rng(derive_seed(seed, i * runs + r));
+        return run_diffdrive(simulator, plan.states.front(), plan.controls, e, noise, rng).success();
+      });
+    }
   }, [&](std::size_t) { bar.add(1); });
   bar.finish();
 
-  const experiment::DoorReport report = experiment::summarise(trials);
+  const experiment::DoorReport report = experiment::summarise(trials), open_report = experiment::summarise(open_loop);
   nlohmann::json plans = nlohmann::json::array();
   for (std::size_t i = 0; i < n; ++i) {
     const experiment::DoorTrial& t = trials[i];
@@ -91,6 +92,7 @@ int run_door(const Command& c) {
     if (t.solved) {
       j["predicted_success"] = t.predicted;
       j["observed_success"] = t.observed();
+      j["observed_success_open_loop"] = open_loop[i].observed();
       if (t.left_offset) j["left_offset_at_door"] = *t.left_offset;
     }
     plans.push_back(j);
@@ -105,13 +107,17 @@ int run_door(const Command& c) {
                                  {"planning_iterations", budget_iterations_json(budget)},
                                  {"solved", report.solved},
                                  {"mean_predicted_success", report.mean_predicted},
+                                 {"position_noise", noise.position},
+                                 {"heading_noise", noise.heading},
                                  {"observed_success", report.observed},
+                                 {"observed_success_open_loop", open_report.observed},
                                  {"plans_through_the_door", report.through_door},
                                  {"plans_left_of_centre", report.left_of_centre},
                                  {"trials", plans}});
   write_png(dir / "paths.png", experiment::door_picture(trials, *map));
   std::cout << report.solved << " of " << n << " plans solved; predicted success " << report.mean_predicted
-            << ", observed " << report.observed << " over " << runs << " runs each; " << report.left_of_centre << " of "
+            << ", observed " << report.observed << " tracked with feedback, " << open_report.observed
+            << " replayed open loop, over " << runs << " runs each; " << report.left_of_centre << " of "
             << report.through_door << " plans pass the door left of its centre (the arm is on the right)\nwrote "
             << dir.string() << "/{door.json,paths.png}\n";
   return 0;

@@ -34,20 +34,11 @@
 #include "runs.hpp"
 
 namespace lmp::cli {
-namespace {
-
-sim::PlanRun run_diffdrive(const sim::DiffDriveSimulator& simulator, const std::vector<Pose2<double>>& states,
-                           const std::vector<Twist>& controls, const experiment::StartNoise& noise, Rng& rng) {
-  return sim::execute_controls(simulator, experiment::jittered(states.front(), noise, rng), controls,
-                               UnicycleLimits{}.duration);
-}
-
-}  // namespace
-
 Command execute_command() {
   Command c("execute", "Runs a plan (lmp plan) in its setup's simulator and records, per motion, success,\n"
                        "failure reason, duration and end pose: the rover (MuJoCo) drives to each waypoint\n"
-                       "in turn from the plan's start; the diffdrive replays the plan's controls. Each run\n"
+                       "in turn from the plan's start; the diffdrive tracks the plan's trajectory with a\n"
+                       "feedback controller (or replays its controls open loop). Each run\n"
                        "starts from the plan's start moved by a little noise, so several runs measure the\n"
                        "plan's empirical success rate.");
   c.required("plan", "PLAN.json", "plan to run (lmp plan)")
@@ -55,6 +46,7 @@ Command execute_command() {
       .required("resolution", "M", "metres per cell of the heightmap")
       .option("height-scale", "M", "PNG only: metres at the largest grey value", "1")
       .option("runs", "N", "runs of the plan", "1")
+      .option("execution", "closed-loop|open-loop", "diffdrive: track the plan with feedback, or replay its controls", "closed-loop")
       .option("seed", "N", "random seed of the start noise", "0")
       .option("position-noise", "M", "start position noise, +- metres (default: 0.02 rover, 0.002 diffdrive)")
       .option("heading-noise", "RAD", "start heading noise, +- radians (default: 0.035 rover, 0.0175 diffdrive)")
@@ -85,6 +77,7 @@ int run_execute(const Command& c) {
     }
   }
   const std::size_t runs = std::size_t(c.count("runs", 1'000'000));
+  const Execution execution = execution_of(c);
   const experiment::StartNoise noise = start_noise(c, rover);
   const std::uint64_t seed = c.seed("seed");
   double predicted = 1;
@@ -106,7 +99,7 @@ int run_execute(const Command& c) {
 #ifdef LMP_HAVE_MUJOCO
     if (rover) run = run_rover(*mujoco, states, noise, rng);
 #endif
-    if (!rover) run = run_diffdrive(*diffdrive, states, controls, noise, rng);
+    if (!rover) run = run_diffdrive(*diffdrive, states.front(), controls, execution, noise, rng);
     successes += run.success();
     all.push_back(experiment::run_json(run, sim::failure_names));
     bar.add(1);
@@ -117,6 +110,7 @@ int run_execute(const Command& c) {
                              {"setup", plan.setup},
                              {"map", c.text("map")},
                              {"seed", seed},
+                             {"execution", rover ? "waypoints" : execution == Execution::closed_loop ? "closed-loop" : "open-loop"},
                              {"position_noise", noise.position},
                              {"heading_noise", noise.heading},
                              {"predicted_success", predicted},

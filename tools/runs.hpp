@@ -20,6 +20,7 @@
 #include <lmp/parallel.hpp>
 #include <lmp/planner/budget.hpp>
 #include <lmp/space/bounds.hpp>
+#include <lmp/sim/tracking.hpp>
 #include <lmp/terrain/heightmap_io.hpp>
 #ifdef LMP_HAVE_MUJOCO
 #include <lmp/sim/execution.hpp>
@@ -43,6 +44,27 @@ inline sim::PlanRun run_rover(sim::RoverSimulator& simulator, std::vector<Pose2<
   c.fail("this lmp was built without MuJoCo, which the rover needs: run scripts/setup, then build again");
 }
 #endif
+
+/// How a diffdrive plan runs: tracked with feedback from odometry (a real robot's way), or its
+/// controls replayed open loop (where any start error stays).
+enum class Execution { closed_loop, open_loop };
+
+/// --execution: closed-loop (default) or open-loop.
+inline Execution execution_of(const Command& c) {
+  const std::string e = c.text("execution");
+  if (e != "closed-loop" && e != "open-loop") c.fail("--execution must be closed-loop or open-loop, got '" + e + "'");
+  return e == "closed-loop" ? Execution::closed_loop : Execution::open_loop;
+}
+
+/// A diffdrive plan (its start and controls) run from its start moved by `noise`.
+inline sim::PlanRun run_diffdrive(const sim::DiffDriveSimulator& simulator, const Pose2<double>& planned_start,
+                                  const std::vector<Twist>& controls, Execution execution,
+                                  const experiment::StartNoise& noise, Rng& rng) {
+  const Pose2<double> start = experiment::jittered(planned_start, noise, rng);
+  const double duration = UnicycleLimits{}.duration;
+  return execution == Execution::closed_loop ? sim::execute_tracking(simulator, start, planned_start, controls, duration)
+                                             : sim::execute_controls(simulator, start, controls, duration);
+}
 
 /// The noise from --position-noise and --heading-noise, by default the setup's
 /// (experiment::rover_start_noise, diffdrive_start_noise).

@@ -175,6 +175,22 @@ for r in run["runs"]:
     assert r["success"] == (len(r["segments"]) == len(plan["edges"]) and r["segments"][-1]["success"])
     assert all(len(s["end"]) == 3 for s in r["segments"])
 assert abs(run["success_rate"] - sum(r["success"] for r in run["runs"]) / 3) < 1e-12
+assert run["execution"] == "closed-loop"
+PY
+# From the plan's exact start, tracking and open-loop replay both drive the plan's own arcs.
+for execution in closed-loop open-loop; do
+  expect_success "execute diffdrive $execution, no noise" "$lmp" execute --plan "$dir/dd.json" --map "$dir/flat.npy" \
+    --resolution 0.00625 --position-noise 0 --heading-noise 0 --execution $execution --out "$dir/run-$execution.json"
+done
+"$lmp_python" - "$dir/run-closed-loop.json" "$dir/run-open-loop.json" "$dir/dd.json" <<'PY' && ok || bad "execute: without noise both executions end where the plan does"
+import json, sys
+closed, opened, plan = (json.load(open(f)) for f in sys.argv[1:])
+assert opened["execution"] == "open-loop"
+for run in (closed, opened):
+    r = run["runs"][0]
+    assert r["success"]  # a flat map
+    end, goal = r["segments"][-1]["end"], plan["states"][-1]
+    assert abs(end[0] - goal[0]) < 1e-6 and abs(end[1] - goal[1]) < 1e-6, (end, goal)
 PY
 execute_dd() { "$lmp" execute --plan "$dir/dd.json" --map "$dir/flat.npy" --resolution 0.00625 --out "$dir/run.json" "$@"; }
 cp "$dir/run.json" "$dir/keep-run.json"
@@ -190,6 +206,7 @@ expect_error "execute: a diffdrive plan without controls" "needs its controls v,
 expect_success "terrain small.npy" "$lmp" terrain --family bumps --size 0.2 --cells 32 --max-height 0.02 --out "$dir/small.npy"
 expect_error "execute: a plan off the map" "was it made on another map" execute_dd --map "$dir/small.npy"
 expect_error "execute: zero runs" "--runs must be in [1, " execute_dd --runs 0
+expect_error "execute: unknown execution" "--execution must be closed-loop or open-loop, got 'psychic'" execute_dd --execution psychic
 expect_error "execute: negative noise" "--position-noise and --heading-noise must be" execute_dd --position-noise -1
 expect_error "execute: missing plan" "nowhere.json: cannot open" execute_dd --plan "$dir/nowhere.json"
 cmp -s "$dir/run.json" "$dir/keep-run.json" && ok || bad "a failed execute left the existing runs untouched"
@@ -253,8 +270,8 @@ door() {
 }
 rm -rf "$dir/door"
 expect_success "experiment door, 2 plans" door
-"$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert len(r["trials"]) == 2 and r["plans_left_of_centre"] <= r["plans_through_the_door"] == r["solved"] == 2' \
-  "$dir/door/door.json" && ok || bad "door.json holds the trials and the sides; 10,000 iterations solve both plans through the door"
+"$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert len(r["trials"]) == 2 and r["plans_left_of_centre"] <= r["plans_through_the_door"] == r["solved"] == 2; assert all(0 <= t["observed_success_open_loop"] <= 1 for t in r["trials"]) and "observed_success" in r' \
+  "$dir/door/door.json" && ok || bad "door.json holds the trials, both executions and the sides; 10,000 iterations solve both plans through the door"
 expect_error "experiment door: start off the map" "must lie on the map" door --start 9,1,0
 expect_error "experiment door: malformed door" "--door needs 2 comma-separated numbers" door --door 1
 expect_success "baseline fits on the rover data" "$lmp" baseline --data "$models/../data/rover" --out "$dir/geo.json"

@@ -33,6 +33,28 @@ struct FixedHeadingTargets {
   }
 };
 
+/// Motions as relative targets from the pose the robot is in (the SE(2) rover): the motion from
+/// q1 to q2 is encoded as q2's position (x forward, y left) in metres in q1's own frame, and the
+/// patch is cut at q1's position and heading; q2's heading plays no part. Targets nearer than
+/// min_range or farther than max_range are outside what the data holds: infeasible.
+struct PoseTargets {
+  using State = Pose2<double>;
+  using Motion = Pose2<double>;
+  double min_range = 0.15;
+  double max_range = 0.5;
+
+  [[nodiscard]] Pose2<double> pose(const State& q) const { return q; }
+  [[nodiscard]] bool in_range(const State& q1, const Motion& q2) const {
+    const double d = (q2.position() - q1.position()).norm();
+    return d >= min_range && d <= max_range;
+  }
+  [[nodiscard]] Eigen::Vector2d encode(const State& q1, const Motion& q2) const {
+    const Eigen::Vector2d d = q2.position() - q1.position();
+    const double c = std::cos(q1.theta), s = std::sin(q1.theta);
+    return {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
+  }
+};
+
 /// Motions as unicycle controls held for a fixed time (the differential-drive setup, Sec. V-B),
 /// encoded as (v in m/s, omega in rad/s), the published network's inputs; what the weights
 /// make of them is theirs (nn::LocalMotionNet::motion_scale, from the weight file). Controls

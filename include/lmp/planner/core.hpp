@@ -66,6 +66,18 @@ void extract_path(const std::vector<Node>& tree, std::size_t end, PlanT& plan) {
   plan.solved = true;
 }
 
+/// The state `to` as reached from `from`: a space whose states carry how they were reached (the
+/// heading of travel, TravelHeadingSpace) says so with `arrive(from, to)`; in others a state is
+/// what it is.
+template <class S>
+typename S::State arrival(const S& space, const typename S::State& from, const typename S::State& to) {
+  if constexpr (requires { space.arrive(from, to); }) {
+    return space.arrive(from, to);
+  } else {
+    return to;
+  }
+}
+
 /// A node's features, computed by the model the first time they are asked for (once per node).
 template <class Node, class Model>
 const auto& cached_features(Node& node, const Model& model, PlannerStats& stats) {
@@ -84,7 +96,7 @@ auto tree_edges(const std::vector<Node>& tree) {
     if constexpr (requires { tree[i].alive; }) {
       if (!tree[i].alive) continue;
     }
-    edges.push_back({tree[tree[i].parent].state, tree[i].state, tree[i].incoming.success});
+    edges.push_back({tree[tree[i].parent].state, tree[i].state, tree[i].incoming.success, tree[i].cost});
   }
   return edges;
 }

@@ -57,6 +57,7 @@ struct PlannerStats {
   std::size_t rejected_infeasible = 0;  ///< candidate edges with success <= tau
   std::size_t rejected_out_of_range = 0;  ///< candidates outside the model's range or the space
   std::size_t pruned = 0;                 ///< nodes removed again (Sst's dominated leaves)
+  std::size_t rejected_rewires = 0;  ///< RrtStar: cheaper parents refused since a child would lose (arrival-dependent states)
   double seconds = 0;                   ///< wall time of solve()
   double first_solution_seconds = std::numeric_limits<double>::quiet_NaN();
   std::vector<CostPoint> cost_trace;  ///< every improvement of the best solution's cost
@@ -98,6 +99,7 @@ struct TreeEdge {
   State from;
   State to;
   double success;
+  double cost = 0;  ///< of the tree's path from its root to `to`
 };
 
 }  // namespace lmp

@@ -39,7 +39,9 @@ struct RrtStarParams {
 /// then becomes the parent of the neighbours it makes cheaper. Only edges with success > tau
 /// count; since r(n) <= range, every candidate is a motion the model can estimate. Node features
 /// are computed once per node, and the rewiring estimates go through the model's batched path.
-/// Anytime: it keeps the best solution until the budget ends.
+/// In a space whose states record how they are reached (`arrive`, e.g. the heading of travel of
+/// TravelHeadingSpace), a node's state follows its parent, and rewiring re-estimates what that
+/// changes (see rewire()). Anytime: it keeps the best solution until the budget ends.
 /// \note One planner per thread.
 template <ConfigurationSpace S, LocalMotionModel<S> M, EdgeCost C, class Nearest = KdTreeIndex<S>>
   requires NearestIndex<Nearest, S>
@@ -80,7 +82,7 @@ class RrtStar {
       neighbours(nearest, q, closest);
       const auto edge = choose_parent(q, stats);
       if (!edge) continue;
-      const std::size_t added = add(nearest, q, *edge);
+      const std::size_t added = add(nearest, detail::arrival(space_, tree_[edge->from].state, q), *edge);
       rewire(added, stats);
       if (reaches(space_, goal, q)) {
         goal_nodes.push_back(added);
@@ -191,8 +193,55 @@ class RrtStar {
         continue;
       }
       const double c = cost_(estimates_[k], space_.distance(tree_[q].state, tree_[i].state));
-      if (tree_[q].cost + c < tree_[i].cost) reparent(i, {q, estimates_[k], c});
+      if (!(tree_[q].cost + c < tree_[i].cost)) continue;
+      if constexpr (arrival_dependent) {
+        rewire_arriving(i, {q, estimates_[k], c}, stats);
+      } else {
+        reparent(i, {q, estimates_[k], c});
+      }
     }
+  }
+
+  // Where a state depends on its parent (the heading of travel), moving node i under q changes
+  // i's state, so the edges from i to its children, estimated from i's old state, must be
+  // estimated again from the new one (their own states, and so everything below them, depend
+  // only on i's position, which stays). The rewire is made only if every child's edge stays
+  // feasible and no child becomes more costly: then every node's cost is again the sum of edge
+  // costs estimated from the states on its path, costs only fall (so goal costs never rise and a
+  // node's ancestors stay cheaper than it, keeping the tree a tree), and the subtree's costs
+  // move by their child's change.
+  void rewire_arriving(std::size_t i, const Edge& in, PlannerStats& stats) {
+    const State moved = detail::arrival(space_, tree_[in.from].state, tree_[i].state);
+    const double new_cost = tree_[in.from].cost + in.cost;
+    const auto& children = tree_[i].children;
+    child_targets_.clear();
+    for (const std::size_t c : children) child_targets_.push_back(tree_[c].state);
+    std::optional<typename M::Features> features;
+    if (!children.empty()) {
+      features = model_.features(moved);
+      ++stats.features_calls;
+      child_estimates_.resize(children.size());
+      estimate_all<M, State, State>(model_, *features, moved, child_targets_, child_estimates_);
+      stats.estimate_calls += children.size();
+      child_costs_.clear();
+      for (std::size_t k = 0; k < children.size(); ++k) {
+        const std::size_t c = children[k];
+        const bool feasible = in_range(model_, moved, tree_[c].state) && child_estimates_[k].success > params_.tau;
+        const double edge = feasible ? cost_(child_estimates_[k], space_.distance(moved, tree_[c].state)) : 0.0;
+        if (!feasible || new_cost + edge > tree_[c].cost) {
+          ++stats.rejected_rewires;
+          return;  // a child would lose its edge or its cost: keep i where it is
+        }
+        child_costs_.push_back(edge);
+      }
+    }
+    tree_[i].state = moved;
+    tree_[i].features = std::move(features);  // none when i has no children yet: computed when asked
+    for (std::size_t k = 0; k < children.size(); ++k) {
+      tree_[children[k]].incoming = child_estimates_[k];
+      tree_[children[k]].edge_cost = child_costs_[k];
+    }
+    reparent(i, in);
   }
 
   const typename M::Features& features(std::size_t i, PlannerStats& stats) {
@@ -216,6 +265,9 @@ class RrtStar {
     }
   }
 
+  // Whether a node's state depends on its parent's (the space has `arrive`).
+  static constexpr bool arrival_dependent = requires(const S& s, const State& a) { s.arrive(a, a); };
+
   S space_;
   M model_;
   C cost_;
@@ -223,8 +275,9 @@ class RrtStar {
   std::vector<Node> tree_;
   // Scratch of one iteration, kept to reuse its memory.
   std::vector<std::size_t> near_, rewired_;
-  std::vector<State> targets_;
-  std::vector<MotionEstimate> estimates_;
+  std::vector<State> targets_, child_targets_;
+  std::vector<MotionEstimate> estimates_, child_estimates_;
+  std::vector<double> child_costs_;
 };
 
 }  // namespace lmp
