@@ -57,10 +57,10 @@ Command execute_command() {
 int run_execute(const Command& c) {
   const PlanFile plan = read_plan_json(c.text("plan"));
   if (!plan.solved || plan.edges.empty()) c.fail(c.text("plan") + " holds no path to run (the planner found none)");
-  if (plan.setup != "rover" && plan.setup != "diffdrive") {
-    c.fail(c.text("plan") + " is a plan of the " + plan.setup + " robot; lmp execute runs rover and diffdrive plans");
+  if (plan.setup != "rover" && plan.setup != "rover-se2" && plan.setup != "diffdrive") {
+    c.fail(c.text("plan") + " is a plan of the " + plan.setup + " robot; lmp execute runs rover, rover-se2 and diffdrive plans");
   }
-  const bool rover = plan.setup == "rover";
+  const bool rover = plan.setup != "diffdrive";
   if (plan.state_fields != pose_fields().names) c.fail(c.text("plan") + ": " + plan.setup + " states must be x, y, theta");
   std::vector<Pose2<double>> states;
   for (const auto& s : plan.states) states.push_back({s[0], s[1], s[2]});
@@ -89,7 +89,7 @@ int run_execute(const Command& c) {
   if (!rover) diffdrive.emplace(map);
 #ifdef LMP_HAVE_MUJOCO
   std::unique_ptr<sim::RoverSimulator> mujoco;
-  if (rover) mujoco = std::make_unique<sim::RoverSimulator>(map);
+  if (rover) mujoco = std::make_unique<sim::RoverSimulator>(map, rover_parameters(plan.setup));
 #else
   if (rover) no_mujoco(c);
 #endif

@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <lmp/experiment/pair_store.hpp>
@@ -38,7 +39,7 @@ namespace {
 // decides the pairs and their trials (not the threads or the shard).
 nlohmann::json parameters_of(const Command& c, const Budget& budget) {
   const auto optional_text = [&](const char* name) { return c.is_set(name) ? nlohmann::json(c.text(name)) : nlohmann::json(nullptr); };
-  return {{"setup", "rover"},
+  return {{"setup", c.text("setup")},
           {"map", c.text("map")},
           {"resolution", c.positive("resolution")},
           {"height_scale", c.positive("height-scale")},
@@ -75,6 +76,16 @@ Heightmap map_of(const nlohmann::json& parameters) {
 }
 
 #ifdef LMP_HAVE_MUJOCO
+// A pose as a state of the planning space: itself, or its position.
+template <class State>
+State pose_state(const Pose2<double>& q) {
+  if constexpr (std::is_same_v<State, Pose2<double>>) {
+    return q;
+  } else {
+    return q.position();
+  }
+}
+
 // The mask from --mask, within the rover's margin.
 experiment::Mask read_mask(const Command& c, const Heightmap& map) {
   const experiment::Mask inside = experiment::inside_margin(map, RoverSetup::map_margin);
@@ -83,17 +94,28 @@ experiment::Mask read_mask(const Command& c, const Heightmap& map) {
 }
 
 // Plans from start to goal with `model` (RRT*, survival risk, the rover's tau and range) and,
-// when it finds a path, drives it in the simulator from a start moved by `noise`.
-template <class Model>
+// when it finds a path, drives it in the simulator from a start moved by `noise`. Over positions
+// (RoverSetup, the baseline) the rover keeps `heading`; over TravelHeadingSpace it arrives with
+// the heading of travel.
+template <class Space, class Model>
 experiment::PathTrial plan_and_run(const Model& model, const Heightmap& map, sim::RoverSimulator& simulator,
                                    const Eigen::Vector2d& start, const Eigen::Vector2d& goal, double heading,
                                    const Budget& budget, std::uint64_t seed, Rng noise) {
-  using Setup = RoverSetup;
-  RrtStar<Setup::Space, Model, SurvivalRisk> planner(Setup::Space(rover_planning_box(map)), model, {},
-      {.range = Setup::range, .tau = Setup::tau, .seed = seed, .budget = budget});
-  return experiment::path_trial(planner.solve(start, {goal, Setup::goal_tolerance}), [&](const auto& plan) {
+  using State = typename Space::State;
+  RrtStar<Space, Model, SurvivalRisk> planner(Space(rover_planning_box(map)), model, {},
+      {.range = RoverSetup::range, .tau = RoverSetup::tau, .seed = seed, .budget = budget});
+  const auto pose = [&](const State& p) {
+    if constexpr (std::is_same_v<State, Pose2<double>>) {
+      return p;
+    } else {
+      return Pose2<double>{p.x(), p.y(), heading};
+    }
+  };
+  const auto plan = planner.solve(pose_state<State>({start.x(), start.y(), heading}),
+                                  {pose_state<State>({goal.x(), goal.y(), 0}), RoverSetup::goal_tolerance});
+  return experiment::path_trial(plan, [&](const auto& p) {
     std::vector<Pose2<double>> states;
-    for (const auto& p : plan.states) states.push_back({p.x(), p.y(), heading});
+    for (const auto& q : p.states) states.push_back(pose(q));
     return run_rover(simulator, states, experiment::rover_start_noise, noise);
   });
 }
@@ -156,15 +178,16 @@ bool write_report_if_complete(const experiment::PairStore& store, const nlohmann
 Command experiment_command() {
   Command c("experiment paths",
             "The paper's path experiment (Sec. V-A): random start/goal pairs inside a mask, each\n"
-            "planned with RRT* (survival risk, tau 0.5, range 0.45 m, heading fixed towards the goal)\n"
-            "and executed in MuJoCo; reports Table I (counts and AUC of single motions, paths and\n"
+            "planned with RRT* (survival risk, tau 0.5, range 0.45 m; rover: heading fixed towards the\n"
+            "goal, rover-se2: each motion estimated from the heading the rover arrives with) and\n"
+            "executed in MuJoCo; reports Table I (counts and AUC of single motions, paths and\n"
             "sub-paths), the executed success rate, the sub-path calibration and the predicted vs\n"
             "measured durations (3 s bins), as JSON and PNG.\n"
             "Each finished pair is kept in OUT/pairs: an interrupted run resumes where it stopped\n"
             "(run it again with the same options), and shards (--shard i/n, e.g. one per machine\n"
             "under GNU parallel or a Slurm array) run their pairs into the same directory or into\n"
             "their own, merged by lmp experiment merge.");
-  c.required("setup", "rover", "robot and model setup (rover)")
+  c.required("setup", "rover|rover-se2", "the rover with its start heading fixed, or arriving with its heading of travel")
       .required("map", "FILE.{png,npy}", "heightmap")
       .required("resolution", "M", "metres per cell of the heightmap")
       .option("height-scale", "M", "PNG only: metres at the largest grey value", "1")
@@ -183,7 +206,9 @@ Command experiment_command() {
 }
 
 int run_experiment(const Command& c) {
-  if (c.text("setup") != "rover") c.fail("--setup must be rover (the differential drive has lmp experiment door)");
+  if (c.text("setup") != "rover" && c.text("setup") != "rover-se2") {
+    c.fail("--setup must be rover or rover-se2 (the differential drive has lmp experiment door)");
+  }
   const Budget budget = planning_budget(c);
   const nlohmann::json parameters = parameters_of(c, budget);
 #ifndef LMP_HAVE_MUJOCO
@@ -218,18 +243,24 @@ int run_experiment(const Command& c) {
               << store.directory().string() << "\n";
   }
   ProgressBar bar("pairs", todo.size());
-  parallel_for(todo.size(), threads, [&] { return std::make_unique<sim::RoverSimulator>(*map); },
+  const bool se2 = c.text("setup") == RoverSe2Setup::name;
+  parallel_for(todo.size(), threads, [&] { return std::make_unique<sim::RoverSimulator>(*map, rover_parameters(c.text("setup"))); },
                [&](std::size_t k, std::unique_ptr<sim::RoverSimulator>& simulator) {
                  const std::size_t i = todo[k];
                  const auto& [start, goal] = pairs[i];
                  const double heading = std::atan2(goal.y() - start.y(), goal.x() - start.x());  // facing the goal
                  const Rng noise(derive_seed(seed, i));  // the same start for both models
                  experiment::PairResult result{start, goal, {}};
-                 result.trials["cnn"] = plan_and_run(Setup::Model(net, map, Setup::geometry, {.heading = heading}), *map,
-                                                     *simulator, start, goal, heading, budget, seed + i, noise);
+                 if (se2) {
+                   result.trials["cnn"] = plan_and_run<RoverSe2Setup::Space>(RoverSe2Setup::Model(net, map, Setup::geometry),
+                                                                             *map, *simulator, start, goal, heading, budget, seed + i, noise);
+                 } else {
+                   result.trials["cnn"] = plan_and_run<Setup::Space>(Setup::Model(net, map, Setup::geometry, {.heading = heading}),
+                                                                     *map, *simulator, start, goal, heading, budget, seed + i, noise);
+                 }
                  if (baseline) {
-                   result.trials["geometric"] = plan_and_run(GeometricModel(traversability, *baseline, heading), *map,
-                                                             *simulator, start, goal, heading, budget, seed + i, noise);
+                   result.trials["geometric"] = plan_and_run<Setup::Space>(GeometricModel(traversability, *baseline, heading),
+                                                                           *map, *simulator, start, goal, heading, budget, seed + i, noise);
                  }
                  store.save(i, result, sim::failure_names);
                },

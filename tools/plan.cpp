@@ -8,6 +8,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <lmp/cost/edge_costs.hpp>
@@ -18,6 +19,7 @@
 #include <lmp/nn/weights.hpp>
 #include <lmp/planner/rrt.hpp>
 #include <lmp/planner/rrt_star.hpp>
+#include <lmp/space/travel_heading.hpp>
 #include <lmp/planner/sst.hpp>
 #include <lmp/terrain/heightmap_io.hpp>
 #include <lmp/viz/plan_picture.hpp>
@@ -53,7 +55,7 @@ int finish(const Command& c, const Heightmap& map, const Query& q, const PlanT& 
   } else {
     j = plan_json(c.text("setup"), plan, states);
   }
-  j["planner"] = c.is_set("planner") ? c.text("planner") : (c.text("setup") == "rover" ? "rrtstar" : "sst");
+  j["planner"] = c.is_set("planner") ? c.text("planner") : (c.text("setup") == "diffdrive" ? "sst" : "rrtstar");
   j["map"] = c.text("map");
   j["tau"] = q.tau;
   j["seed"] = q.seed;
@@ -93,10 +95,20 @@ std::shared_ptr<const Net> load_network(const Command& c) {
   return net;
 }
 
+// RoverSetup plans over positions with the start's heading; RoverSe2Setup over poses with the
+// heading of arrival.
+template <class Setup>
 int plan_rover(const Command& c, std::shared_ptr<const Heightmap> map, const Query& q) {
-  using Setup = RoverSetup;
+  constexpr bool se2 = std::is_same_v<typename Setup::Space, TravelHeadingSpace<double>>;
   const double range = c.positive("range");
-  const Setup::Model model(load_network<Setup::Net>(c), map, Setup::geometry, {.heading = q.start.theta});
+  const auto net = load_network<typename Setup::Net>(c);
+  const typename Setup::Model model = [&] {
+    if constexpr (se2) {
+      return typename Setup::Model(net, map, Setup::geometry);
+    } else {
+      return typename Setup::Model(net, map, Setup::geometry, {.heading = q.start.theta});
+    }
+  }();
   const Box<double, 2> inside = rover_planning_box(*map);
   for (const auto& [p, what] : {std::pair{q.start.position(), "start"}, std::pair{q.goal.position(), "goal"}}) {
     if (!inside.contains(p)) {
@@ -104,19 +116,32 @@ int plan_rover(const Command& c, std::shared_ptr<const Heightmap> map, const Que
              " m of the map's edge, where its model has no data: move it inside");
     }
   }
-  const Setup::Space space(inside);
-  const Goal<Eigen::Vector2d> goal{q.goal.position(), q.tolerance};
-  const auto pose = [&](const Eigen::Vector2d& p) { return Pose2<double>{p.x(), p.y(), q.start.theta}; };
+  using State = typename Setup::Space::State;
+  const typename Setup::Space space(inside);
+  State start, goal_state;
+  if constexpr (se2) {
+    start = q.start, goal_state = {q.goal.x, q.goal.y, 0};
+  } else {
+    start = q.start.position(), goal_state = q.goal.position();
+  }
+  const Goal<State> goal{goal_state, q.tolerance};
+  const auto pose = [&](const State& s) {
+    if constexpr (se2) {
+      return s;
+    } else {
+      return Pose2<double>{s.x(), s.y(), q.start.theta};
+    }
+  };
   const std::string planner = c.is_set("planner") ? c.text("planner") : "rrtstar";
   if (planner == "rrt") {
-    Rrt<Setup::Space, Setup::Model, SurvivalRisk> rrt(
+    Rrt<typename Setup::Space, typename Setup::Model, SurvivalRisk> rrt(
         space, model, {}, {.range = range, .tau = q.tau, .seed = q.seed, .budget = q.budget});
-    return finish(c, *map, q, rrt.solve(q.start.position(), goal), rrt, pose);
+    return finish(c, *map, q, rrt.solve(start, goal), rrt, pose);
   }
   if (planner == "rrtstar") {
-    RrtStar<Setup::Space, Setup::Model, SurvivalRisk> rrt_star(
+    RrtStar<typename Setup::Space, typename Setup::Model, SurvivalRisk> rrt_star(
         space, model, {}, {.range = range, .tau = q.tau, .seed = q.seed, .budget = q.budget});
-    return finish(c, *map, q, rrt_star.solve(q.start.position(), goal), rrt_star, pose);
+    return finish(c, *map, q, rrt_star.solve(start, goal), rrt_star, pose);
   }
   c.fail("--planner " + planner + " does not plan for the rover: use rrt or rrtstar (sst needs --setup diffdrive)");
 }
@@ -141,8 +166,9 @@ Command plan_command() {
                     "plan as JSON (and a picture of the terrain, the tree and the path coloured by\n"
                     "each motion's success probability). Exit status 3: no path within the budget.\n"
                     "  rover:     RRT or RRT* over positions with the start's heading, survival risk\n"
+                    "  rover-se2: RRT or RRT* over poses with the heading the rover arrives with\n"
                     "  diffdrive: SST over poses with unicycle controls held 1 s, one unit per edge");
-  c.required("setup", "rover|diffdrive", "robot and model setup")
+  c.required("setup", "rover|rover-se2|diffdrive", "robot and model setup")
       .required("map", "FILE.{png,npy}", "heightmap")
       .required("resolution", "M", "metres per cell of the heightmap")
       .option("height-scale", "M", "PNG only: metres at the largest grey value", "1")
@@ -164,8 +190,10 @@ Command plan_command() {
 
 int run_plan(const Command& c) {
   const std::string setup = c.text("setup");
-  if (setup != "rover" && setup != "diffdrive") c.fail("--setup must be rover or diffdrive, got '" + setup + "'");
-  const bool rover = setup == "rover";
+  if (setup != "rover" && setup != "rover-se2" && setup != "diffdrive") {
+    c.fail("--setup must be rover, rover-se2 or diffdrive, got '" + setup + "'");
+  }
+  const bool rover = setup != "diffdrive";
   auto map = std::make_shared<const Heightmap>(
       read_heightmap(c.text("map"), {.resolution = c.positive("resolution"), .height_scale = c.positive("height-scale")}));
   Query q;
@@ -174,7 +202,7 @@ int run_plan(const Command& c) {
   q.start = {start[0], start[1], wrap_angle(start[2])};
   q.goal = {goal[0], goal[1], goal.size() == 3 ? wrap_angle(goal[2]) : 0.0};
   q.goal_heading = goal.size() == 3;
-  if (rover && q.goal_heading) c.fail("--goal takes x,y for the rover: it plans with the start's heading fixed");
+  if (rover && q.goal_heading) c.fail("--goal takes x,y for the rover: it arrives with the heading it drives in");
   for (const auto& [p, what] : {std::pair{q.start.position(), "start"}, std::pair{q.goal.position(), "goal"}}) {
     if (!map->contains(p.x(), p.y())) {
       c.fail(std::string("the ") + what + " (" + std::to_string(p.x()) + ", " + std::to_string(p.y()) +
@@ -189,7 +217,9 @@ int run_plan(const Command& c) {
   if (!(q.tau > 0 && q.tau < 1)) c.fail("--tau must lie in (0, 1), got " + c.text("tau"));
   q.budget = planning_budget(c);
   q.seed = c.seed("seed");
-  return rover ? plan_rover(c, map, q) : plan_diffdrive(c, map, q);
+  if (setup == "rover") return plan_rover<RoverSetup>(c, map, q);
+  if (setup == "rover-se2") return plan_rover<RoverSe2Setup>(c, map, q);
+  return plan_diffdrive(c, map, q);
 }
 
 Command weights_command() {

@@ -33,6 +33,14 @@
 namespace lmp::cli {
 
 #ifdef LMP_HAVE_MUJOCO
+/// The simulated rover of a setup: the SE(2) rover tracks the line to each waypoint, so that it
+/// arrives with the heading its plan expects.
+inline sim::RoverParameters rover_parameters(std::string_view setup) {
+  sim::RoverParameters p;
+  if (setup == RoverSe2Setup::name) p.steering = sim::RoverSteering::along_line;
+  return p;
+}
+
 /// The rover driving to each of `states` in turn from the first moved by `noise`.
 inline sim::PlanRun run_rover(sim::RoverSimulator& simulator, std::vector<Pose2<double>> states,
                               const experiment::StartNoise& noise, Rng& rng) {

@@ -139,7 +139,7 @@ expect_success "plan diffdrive" "$lmp" plan --setup diffdrive --map "$dir/flat.n
 "$lmp_python" -c 'import json,sys; p=json.load(open(sys.argv[1])); assert p["solved"] and len(p["edges"]) > 0 and all("v" in e and "omega" in e for e in p["edges"])' \
   "$dir/dd.json" && ok || bad "a diffdrive plan is solved and records its controls"
 cp "$dir/plan.json" "$dir/keep.json"
-expect_error "plan: unknown setup" "--setup must be rover or diffdrive" plan_rover --setup tank
+expect_error "plan: unknown setup" "--setup must be rover, rover-se2 or diffdrive" plan_rover --setup tank
 expect_error "plan: tau 0" "--tau must lie in (0, 1)" plan_rover --tau 0
 expect_error "plan: tau 1" "--tau must lie in (0, 1)" plan_rover --tau 1
 expect_error "plan: tau NaN" "needs a finite number" plan_rover --tau nan
@@ -164,6 +164,22 @@ cmp -s "$dir/plan.json" "$dir/keep.json" && ok || bad "a failed plan left the ex
 expect_error "plan: start in the rover's margin" "of the map's edge" plan_rover --start 0.3,2,0
 # --- lmp execute and lmp experiment paths -------------------------------------------------
 models=$(cd "$(dirname "$0")/../../models" && pwd)
+# The SE(2) rover: every state carries the heading of travel from the state before, and the
+# simulated rover arrives with about that heading.
+expect_success "plan rover-se2" plan_rover --setup rover-se2 --weights "$models/rover.safetensors" --out "$dir/se2.json"
+expect_success "execute rover-se2" "$lmp" execute --plan "$dir/se2.json" --map "$dir/map.png" --resolution 0.02 \
+  --height-scale 0.3 --position-noise 0 --heading-noise 0 --out "$dir/se2-run.json"
+"$lmp_python" - "$dir/se2.json" "$dir/se2-run.json" <<'PY' && ok || bad "rover-se2: headings of travel, and the rover arrives with them"
+import json, math, sys
+plan, run = (json.load(open(f)) for f in sys.argv[1:])
+assert plan["setup"] == "rover-se2" and plan["solved"]
+s = plan["states"]
+for a, b in zip(s, s[1:]):
+    assert abs(math.remainder(b[2] - math.atan2(b[1] - a[1], b[0] - a[0]), 2 * math.pi)) < 1e-9
+segments = run["runs"][0]["segments"]
+ok = [abs(math.remainder(g["end"][2] - p[2], 2 * math.pi)) for g, p in zip(segments, s[1:]) if g["success"]]
+assert ok and sorted(ok)[len(ok) // 2] < math.radians(15), ok  # the median arrival heading error
+PY
 expect_success "execute diffdrive, 3 runs" "$lmp" execute --plan "$dir/dd.json" --map "$dir/flat.npy" --resolution 0.00625 \
   --runs 3 --seed 2 --out "$dir/run.json"
 "$lmp_python" - "$dir/run.json" "$dir/dd.json" <<'PY' && ok || bad "run.json holds 3 runs with a segment per motion that ran"
@@ -177,9 +193,11 @@ for r in run["runs"]:
 assert abs(run["success_rate"] - sum(r["success"] for r in run["runs"]) / 3) < 1e-12
 assert run["execution"] == "closed-loop"
 PY
-# From the plan's exact start, tracking and open-loop replay both drive the plan's own arcs.
+# From the plan's exact start, tracking and open-loop replay both drive the plan's own arcs
+# (on a map without obstacles).
+"$lmp_python" -c 'import numpy, sys; numpy.save(sys.argv[1], numpy.zeros((160, 160), numpy.float32))' "$dir/empty.npy"
 for execution in closed-loop open-loop; do
-  expect_success "execute diffdrive $execution, no noise" "$lmp" execute --plan "$dir/dd.json" --map "$dir/flat.npy" \
+  expect_success "execute diffdrive $execution, no noise" "$lmp" execute --plan "$dir/dd.json" --map "$dir/empty.npy" \
     --resolution 0.00625 --position-noise 0 --heading-noise 0 --execution $execution --out "$dir/run-$execution.json"
 done
 "$lmp_python" - "$dir/run-closed-loop.json" "$dir/run-open-loop.json" "$dir/dd.json" <<'PY' && ok || bad "execute: without noise both executions end where the plan does"
@@ -259,7 +277,10 @@ expect_error "merge: empty directory name" "--from needs directories separated b
 echo '{"start": [1, 1], "goal": [2, 2], "trials": {"cnn": {"solved": "yes"}}}' >"$dir/e4s0/pairs/pair-000002.json"
 expect_error "merge: a malformed pair" "pair-000002.json.trials.cnn.solved: expected true or false (remove the file" \
   "$lmp" experiment merge --out "$dir/e4s0"
-expect_error "experiment: diffdrive" "--setup must be rover" experiment --setup diffdrive
+expect_error "experiment: diffdrive" "--setup must be rover or rover-se2" experiment --setup diffdrive
+expect_success "experiment paths rover-se2, 2 pairs" experiment --setup rover-se2 --out "$dir/exp-se2"
+"$lmp_python" -c 'import json,sys; a,b=(json.load(open(f)) for f in sys.argv[1:]); assert a["setup"]=="rover-se2" and a["start_goal_pairs"]==b["start_goal_pairs"] and a["cnn"]["solved"]==2' \
+  "$dir/exp-se2/experiment.json" "$dir/exp/experiment.json" && ok || bad "experiment: rover-se2 runs the fixed-heading experiment's pairs"
 expect_error "experiment: pairs too far apart" "no start/goal pairs" experiment --min-distance 50
 expect_success "terrain mask.png" "$lmp" terrain --family bumps --size 1 --cells 10 --max-height 0.02 --out "$dir/mask.png"
 expect_error "experiment: mask of another size" "they must match" experiment --mask "$dir/mask.png"

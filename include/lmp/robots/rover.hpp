@@ -12,6 +12,7 @@
 #include <lmp/nn/architectures.hpp>
 #include <lmp/sim/failure.hpp>
 #include <lmp/space/r2.hpp>
+#include <lmp/space/travel_heading.hpp>
 #include <lmp/terrain/patch.hpp>
 
 namespace lmp {
@@ -31,7 +32,8 @@ struct RoverSetup {
   /// Plans keep this far inside the map: the data never had the rover nearer the edge, and
   /// patches there would show the unknown beyond it.
   static constexpr double map_margin = 0.7;
-  /// Plan files hold each waypoint with the heading it is planned at (the fixed one).
+  /// Plan files hold each waypoint with the heading it is planned at (the fixed one, or the
+  /// heading of arrival in RoverSe2Setup).
   static constexpr std::array<std::string_view, 3> state_fields{"x", "y", "theta"};
 
   static constexpr std::size_t motion_values = 2;
@@ -49,5 +51,17 @@ struct RoverSetup {
 };
 
 static_assert(RobotSetup<RoverSetup>);
+
+/// Setup A over SE(2), beyond the paper: every state carries the heading the rover arrives with,
+/// the direction of travel from the state before (it turns in place, then drives straight:
+/// sim::RoverSteering::along_line), and the motion from q is estimated from q's own pose. The
+/// network, patches, tau and ranges are RoverSetup's.
+struct RoverSe2Setup : RoverSetup {
+  static constexpr std::string_view name = "rover-se2";
+  using Model = CnnModel<Net, PoseTargets>;
+  using Space = TravelHeadingSpace<double>;
+};
+
+static_assert(RobotSetup<RoverSe2Setup>);
 
 }  // namespace lmp

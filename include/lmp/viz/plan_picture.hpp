@@ -50,9 +50,9 @@ class MapCanvas {
       std::uint32_t count = 0;
     };
     std::vector<Cover> sum(pixels);
-    for (const auto& [from, to, p] : segments) {
-      const auto rgb = probability_colour(p);
-      const Eigen::Vector2d a = pixel(from), b = pixel(to);
+    for (const auto& segment : segments) {
+      const auto rgb = probability_colour(segment.success);
+      const Eigen::Vector2d a = pixel(segment.from), b = pixel(segment.to);
       const int steps = std::max(1, int(std::ceil((b - a).lpNorm<Eigen::Infinity>())));
       for (int k = 0; k <= steps; ++k) {  // one sample per pixel step along the longer axis
         const Eigen::Vector2d q = a + (b - a) * (double(k) / steps);
