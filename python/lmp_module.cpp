@@ -275,8 +275,14 @@ py::dict simulate_diffdrive(const lmp::Heightmap& map, const std::vector<double>
 
 #ifdef LMP_HAVE_MUJOCO
 // Settles the rover (MuJoCo) at states [0] and drives it to each of states [1:] in turn, until
-// the first failure.
-py::dict simulate_rover(const lmp::Heightmap& map, const py::handle& states) {
+// the first failure, steering "towards_target" (the rover setup's) or "along_line" (rover-se2's).
+py::dict simulate_rover(const lmp::Heightmap& map, const py::handle& states, const std::string& steering) {
+  lmp::sim::RoverParameters p;
+  if (steering == "along_line") {
+    p.steering = lmp::sim::RoverSteering::along_line;
+  } else if (steering != "towards_target") {
+    throw py::value_error("steering must be 'towards_target' or 'along_line'");
+  }
   const auto q = real_array<double>(states, "states", {-1, 3});
   require_finite(q, "states");
   if (q.shape(0) < 2) throw py::value_error("states: needs the start and at least one waypoint");
@@ -287,7 +293,7 @@ py::dict simulate_rover(const lmp::Heightmap& map, const py::handle& states) {
   }
   const auto run = [&] {
     py::gil_scoped_release release;
-    lmp::sim::RoverSimulator simulator(map);
+    lmp::sim::RoverSimulator simulator(map, p);
     return lmp::sim::execute_waypoints(simulator, poses);
   }();
   return run_dict(run);
@@ -447,9 +453,9 @@ PYBIND11_MODULE(lmp, m) {
         "Runs controls [n, 2] (v, omega; 1 s each) in the differential drive's simulator: a dict with success and, "
         "per motion that ran, motions_success, motions_duration, motions_failure, motions_end [k, 3].");
 #ifdef LMP_HAVE_MUJOCO
-  m.def("simulate_rover", &simulate_rover, py::arg("map"), py::arg("states"),
-        "Drives the rover (MuJoCo) from states[0] to each of states[1:] (x, y, theta) in turn; the dict of "
-        "simulate_diffdrive.");
+  m.def("simulate_rover", &simulate_rover, py::arg("map"), py::arg("states"), py::arg("steering") = "towards_target",
+        "Drives the rover (MuJoCo) from states[0] to each of states[1:] (x, y, theta) in turn, steering "
+        "'towards_target' (the rover setup) or 'along_line' (rover-se2); the dict of simulate_diffdrive.");
 #endif
 
   py::class_<Dataset>(m, "Dataset", "An lmp dataset directory (lmp collect).")

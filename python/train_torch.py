@@ -134,8 +134,11 @@ def main():
     options = {k: v for k, v in vars(a).items() if k not in ("threads", "device")}
     best, best_loss, since, first = None, float("inf"), 0, 1
     if os.path.exists(checkpoint):
+        keys = {"options", "epoch", "net", "optimiser", "best", "best_loss", "since", "rng", "torch_rng"}
         try:
-            state = torch.load(checkpoint, map_location=a.device)
+            state = torch.load(checkpoint, map_location="cpu")  # random states must stay on the CPU
+            if not isinstance(state, dict) or not keys <= state.keys():
+                raise ValueError("not a train_torch.py checkpoint")
         except Exception as e:  # noqa: BLE001 (whatever the file holds)
             sys.exit(f"train_torch.py: {checkpoint} does not read ({e}); remove it to start again")
         if state["options"] != options:
@@ -146,6 +149,8 @@ def main():
         best, best_loss, since, first = state["best"], state["best_loss"], state["since"], state["epoch"] + 1
         rng.bit_generator.state = state["rng"]
         torch.set_rng_state(state["torch_rng"])
+        if state.get("cuda_rng") is not None and torch.cuda.is_available():
+            torch.cuda.set_rng_state_all(state["cuda_rng"])
         print(f"resuming after epoch {state['epoch']} from {checkpoint}")
     print(f"training {info['architecture']} in PyTorch on {a.device}: {len(train)} motions, validating on {len(validation)}")
     for epoch in range(first, a.epochs + 1):
@@ -171,7 +176,8 @@ def main():
             since += 1
         state = {"options": options, "epoch": epoch, "net": net.state_dict(), "optimiser": optimiser.state_dict(),
                  "best": best, "best_loss": best_loss, "since": since, "rng": rng.bit_generator.state,
-                 "torch_rng": torch.get_rng_state()}
+                 "torch_rng": torch.get_rng_state(),
+                 "cuda_rng": torch.cuda.get_rng_state_all() if torch.cuda.is_available() else None}
         torch.save(state, checkpoint + ".tmp")
         os.replace(checkpoint + ".tmp", checkpoint)  # whole or not at all
     net.load_state_dict(best)

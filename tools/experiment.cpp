@@ -63,7 +63,8 @@ nlohmann::json checked_parameters(nlohmann::json p, const std::string& where) {
     need(key, p.contains(key) && p[key].is_number() && p[key].get<double>() > 0 && std::isfinite(p[key].get<double>()),
          "a positive number");
   }
-  need("pairs", p.contains("pairs") && p["pairs"].is_number_unsigned() && p["pairs"].get<std::size_t>() <= 1'000'000,
+  need("pairs", p.contains("pairs") && p["pairs"].is_number_unsigned() && p["pairs"].get<std::size_t>() >= 1 &&
+                    p["pairs"].get<std::size_t>() <= 1'000'000,
        "a count of pairs");
   need("baseline_parameters", p.contains("baseline_parameters") && (p["baseline_parameters"].is_null() || p["baseline_parameters"].is_string()),
        "null or a file name");
@@ -95,8 +96,9 @@ experiment::Mask read_mask(const Command& c, const Heightmap& map) {
 
 // Plans from start to goal with `model` (RRT*, survival risk, the rover's tau and range) and,
 // when it finds a path, drives it in the simulator from a start moved by `noise`. Over positions
-// (RoverSetup, the baseline) the rover keeps `heading`; over TravelHeadingSpace it arrives with
-// the heading of travel.
+// (RoverSetup, the baseline) every state is planned at `heading`; over TravelHeadingSpace at the
+// heading of travel. The simulator's controller is the experiment's (rover-se2: along the line),
+// for the baseline too, so that both planners drive the same robot.
 template <class Space, class Model>
 experiment::PathTrial plan_and_run(const Model& model, const Heightmap& map, sim::RoverSimulator& simulator,
                                    const Eigen::Vector2d& start, const Eigen::Vector2d& goal, double heading,

@@ -53,7 +53,7 @@ inline sim::PlanRun run_rover(sim::RoverSimulator& simulator, std::vector<Pose2<
 }
 #endif
 
-/// How a diffdrive plan runs: tracked with feedback from odometry (a real robot's way), or its
+/// How a diffdrive plan runs: tracked with feedback on its true pose (a localised robot), or its
 /// controls replayed open loop (where any start error stays).
 enum class Execution { closed_loop, open_loop };
 
@@ -137,8 +137,8 @@ inline std::pair<std::size_t, std::size_t> shard_of(const Command& c) {
     return ec == std::errc() && end == s.data() + s.size() && !s.empty();
   };
   if (slash == std::string::npos || !parse(std::string_view(text).substr(0, slash), i) ||
-      !parse(std::string_view(text).substr(slash + 1), n) || n == 0 || i >= n) {
-    c.fail("--shard needs i/n with 0 <= i < n, got '" + text + "'");
+      !parse(std::string_view(text).substr(slash + 1), n) || n == 0 || i >= n || n > 1'000'000) {
+    c.fail("--shard needs i/n with 0 <= i < n <= 1000000, got '" + text + "'");
   }
   return {i, n};
 }

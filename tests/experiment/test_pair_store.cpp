@@ -94,7 +94,9 @@ TEST_CASE("pair results: malformed ones are named") {
   CHECK(error_of(run(R"([{"success": true, "failure": "melted", "duration": 2, "end": [1, 1, 0]}])")) ==
         "p.json.trials.cnn.run.segments[0].failure: not one of the setup's failure names");
   CHECK(error_of(run(R"([{"success": true, "failure": "stuck", "duration": 2, "end": [1, 1, 0]}])")).find("exactly when") != std::string::npos);
-  CHECK(error_of(run(R"([{"success": true, "failure": "none", "duration": -2, "end": [1, 1, 0]}])")).find("negative") != std::string::npos);
+  CHECK(error_of(run(R"([{"success": true, "failure": "none", "duration": -2, "end": [1, 1, 0]}])")).find("must lie in [0 s, a day]") != std::string::npos);
+  CHECK(error_of(pair + "{" + R"("solved": true, "path": [[0, 0], [1, 1e9]], "predicted_success": [0.9], "predicted_duration": [2], "run": {"segments": []}}}})").find("beyond a kilometre") != std::string::npos);
+  CHECK(error_of(pair + "{" + R"("solved": true, "path": [[0, 0], [1, 1]], "predicted_success": [0.9], "predicted_duration": [1e20], "run": {"segments": []}}}})").find("predicted_duration: must lie") != std::string::npos);
   CHECK(error_of(run(R"([])")).find("stopped before the plan's end without a failure") != std::string::npos);
   CHECK(error_of(run(R"([{"success": true, "failure": "none", "duration": 2, "end": [1, 1, 0]},
                          {"success": true, "failure": "none", "duration": 2, "end": [1, 1, 0]}])"))

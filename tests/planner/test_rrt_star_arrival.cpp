@@ -64,7 +64,8 @@ TEST_CASE("rrt* arrival headings: every heading is the direction of travel and e
     const auto plan = planner.solve(start, {{3.5, 3.5, 0}, 0.3});
     REQUIRE(plan.solved);
     check_costs_from_scratch(planner, space, start, 0.3);
-    CHECK(plan.stats.rejected_rewires > 0);  // the rule was needed
+    CHECK(plan.stats.rejected_rewires > 0);       // the rule was needed
+    CHECK(plan.stats.rewires_with_children > 0);  // and children were re-estimated
     // The plan itself: its headings are its directions of travel, its cost the sum of fresh risks.
     double total = 0;
     for (std::size_t k = 0; k + 1 < plan.states.size(); ++k) {

@@ -140,6 +140,7 @@ def test_plans_are_feasible_and_run_in_the_simulator():
         lmp.plan(rover, terrain, (np.nan, 1.0, 0.0), (2.5, 2.5), iterations=10)
 
 
+@pytest.mark.skipif(not hasattr(lmp, "simulate_rover"), reason="the module was built without MuJoCo")
 def test_rover_runs_in_mujoco():
     # On flat ground the rover reaches two waypoints 40 cm apart, ending within 5 cm of each;
     # into a 0.5 m wall it does not.
@@ -159,6 +160,11 @@ def test_rover_runs_in_mujoco():
         lmp.simulate_rover(flat, [(1.0, 1.5, 0.0), (9.0, 1.5, 0.0)])
     with pytest.raises(ValueError, match="at least one waypoint"):
         lmp.simulate_rover(flat, [(1.0, 1.5, 0.0)])
+    # The SE(2) rover's controller arrives heading along the line it drove.
+    run = lmp.simulate_rover(flat, [(1.0, 1.5, 0.0), (1.2, 1.8, 0.98)], steering="along_line")
+    assert run["success"] and abs(run["motions_end"][0, 2] - np.arctan2(0.3, 0.2)) < np.radians(10), run
+    with pytest.raises(ValueError, match="steering must be"):
+        lmp.simulate_rover(flat, [(1.0, 1.5, 0.0), (1.2, 1.8, 0.98)], steering="sideways")
 
 
 def test_planning_releases_the_gil():

@@ -101,6 +101,7 @@ TEST_CASE("rover easy ground: along_line succeeds in >= 99.5% of 400 motions on 
   }
   CAPTURE(motions);
   CHECK(successes >= 398);  // >= 99.5%
+  REQUIRE(flat_heading_errors.size() > 100);
   std::nth_element(flat_heading_errors.begin(), flat_heading_errors.begin() + 100, flat_heading_errors.end());
   CHECK(flat_heading_errors[100] < 5 * M_PI / 180);  // the median; towards_target: 15 degrees
 }

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -37,8 +38,9 @@ inline std::vector<std::uint8_t> read_file(const std::filesystem::path& path) {
 /// Writes `bytes` to `path` so that `path` is either left as it was or holds all of them:
 /// the data go to a temporary file in the same folder, which is then renamed over `path`.
 inline void write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {
+  // The process and a random number: processes on hosts that share the folder cannot collide.
   const std::filesystem::path temporary =
-      path.string() + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
+      path.string() + ".tmp-" + std::to_string(static_cast<long>(::getpid())) + "-" + std::to_string(std::random_device{}());
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     if (!out) throw Error(path.string() + ": cannot write: " + std::strerror(errno));

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <iterator>
 #include <map>
@@ -56,9 +57,14 @@ inline std::vector<double> finite_numbers(const nlohmann::json& j, const std::st
   return v;
 }
 
+// Bounds of what a trial may hold, so that what is read analyses and draws in bounded time and
+// memory: positions within a kilometre, durations within a day.
+inline constexpr double max_coordinate = 1e3, max_duration = 86400;
+
 inline Eigen::Vector2d point(const nlohmann::json& j, const std::string& where) {
   const auto v = finite_numbers(j, where);
   if (v.size() != 2) throw Error(where + ": expected [x, y]");
+  if (std::abs(v[0]) > max_coordinate || std::abs(v[1]) > max_coordinate) throw Error(where + ": beyond a kilometre");
   return {v[0], v[1]};
 }
 
@@ -79,7 +85,7 @@ sim::SegmentRun segment(const nlohmann::json& j, const Names& failure_names, con
   s.failure = int(std::distance(names_begin, name));
   if (s.success != (s.failure == 0)) throw Error(where + ": a motion succeeds exactly when its failure is the first name");
   s.duration = lmp::detail::finite_number(member(j, "duration", where), where + ".duration");
-  if (s.duration < 0) throw Error(where + ".duration: negative");
+  if (s.duration < 0 || s.duration > max_duration) throw Error(where + ".duration: must lie in [0 s, a day]");
   const auto end = finite_numbers(member(j, "end", where), where + ".end");
   if (end.size() != 3) throw Error(where + ".end: expected [x, y, theta]");
   s.end = {end[0], end[1], end[2]};
@@ -104,6 +110,9 @@ PathTrial parse_trial(const nlohmann::json& j, const Names& failure_names, const
   }
   for (const double p : t.predicted_success) {
     if (p < 0 || p > 1) throw Error(where + ".predicted_success: must lie in [0, 1]");
+  }
+  for (const double d : t.predicted_duration) {
+    if (d < 0 || d > detail::max_duration) throw Error(where + ".predicted_duration: must lie in [0 s, a day]");
   }
   const std::string run_where = where + ".run";
   const auto& segments = member(member(j, "run", where), "segments", run_where);

@@ -70,8 +70,11 @@ void extract_path(const std::vector<Node>& tree, std::size_t end, PlanT& plan) {
 /// heading of travel, TravelHeadingSpace) says so with `arrive(from, to)`; in others a state is
 /// what it is.
 template <class S>
+concept ArrivalDependentSpace = requires(const S& s, const typename S::State& a) { s.arrive(a, a); };
+
+template <class S>
 typename S::State arrival(const S& space, const typename S::State& from, const typename S::State& to) {
-  if constexpr (requires { space.arrive(from, to); }) {
+  if constexpr (ArrivalDependentSpace<S>) {
     return space.arrive(from, to);
   } else {
     return to;

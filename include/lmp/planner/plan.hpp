@@ -57,6 +57,8 @@ struct PlannerStats {
   std::size_t rejected_infeasible = 0;  ///< candidate edges with success <= tau
   std::size_t rejected_out_of_range = 0;  ///< candidates outside the model's range or the space
   std::size_t pruned = 0;                 ///< nodes removed again (Sst's dominated leaves)
+  std::size_t rewires = 0;           ///< RrtStar: nodes moved under a cheaper parent
+  std::size_t rewires_with_children = 0;  ///< of them, arrival-dependent nodes whose children were re-estimated
   std::size_t rejected_rewires = 0;  ///< RrtStar: cheaper parents refused since a child would lose (arrival-dependent states)
   double seconds = 0;                   ///< wall time of solve()
   double first_solution_seconds = std::numeric_limits<double>::quiet_NaN();

@@ -32,6 +32,7 @@ inline nlohmann::json stats_json(const PlannerStats& s) {
           {"features_calls", s.features_calls},
           {"estimate_calls", s.estimate_calls},
           {"rejected_infeasible", s.rejected_infeasible},
+          {"rewires", s.rewires},
           {"rejected_rewires", s.rejected_rewires},
           {"rejected_out_of_range", s.rejected_out_of_range},
           {"pruned", s.pruned},

@@ -198,6 +198,7 @@ class RrtStar {
         rewire_arriving(i, {q, estimates_[k], c}, stats);
       } else {
         reparent(i, {q, estimates_[k], c});
+        ++stats.rewires;
       }
     }
   }
@@ -241,6 +242,8 @@ class RrtStar {
       tree_[children[k]].incoming = child_estimates_[k];
       tree_[children[k]].edge_cost = child_costs_[k];
     }
+    ++stats.rewires;
+    stats.rewires_with_children += !children.empty();
     reparent(i, in);
   }
 
@@ -265,8 +268,7 @@ class RrtStar {
     }
   }
 
-  // Whether a node's state depends on its parent's (the space has `arrive`).
-  static constexpr bool arrival_dependent = requires(const S& s, const State& a) { s.arrive(a, a); };
+  static constexpr bool arrival_dependent = detail::ArrivalDependentSpace<S>;
 
   S space_;
   M model_;

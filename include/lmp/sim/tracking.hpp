@@ -41,10 +41,11 @@ struct TrackingController {
   }
 };
 
-/// Runs a plan as a robot with odometry would: from `start` (where the robot really is), it tracks
+/// Runs a plan as a localised robot would: from `start` (where the robot really is), it tracks
 /// the trajectory that the plan's controls (each held `duration` seconds) drive from the plan's
 /// own start `planned_start`, with `controller`, stopping at the first motion that touches an
-/// obstacle. Motion k is the plan's k-th second of driving: its end is where the robot is then.
+/// obstacle. The controller sees the robot's true pose (perfect localisation). Motion k is the
+/// plan's k-th second of driving: its end is where the robot is then.
 /// \throws lmp::Error for a non-positive duration or control rate.
 inline PlanRun execute_tracking(const DiffDriveSimulator& simulator, const Pose2<double>& start,
                                 const Pose2<double>& planned_start, const std::vector<Twist>& controls, double duration,
