@@ -10,6 +10,14 @@
 
 namespace lmp {
 
+namespace detail {
+/// The displacement d in the frame of a robot heading `heading` (x forward, y left).
+inline Eigen::Vector2d in_robot_frame(const Eigen::Vector2d& d, double heading) {
+  const double c = std::cos(heading), s = std::sin(heading);
+  return {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
+}
+}  // namespace detail
+
 /// Motions as relative targets for planning over positions with the heading held fixed (the
 /// rover setup, Guzzi et al. 2020 Sec. V-A): the motion from q1 to q2 is encoded as the target
 /// (x forward, y left) in metres in the robot frame at `heading`. Targets nearer than
@@ -27,9 +35,7 @@ struct FixedHeadingTargets {
     return d >= min_range && d <= max_range;
   }
   [[nodiscard]] Eigen::Vector2d encode(const State& q1, const Motion& q2) const {
-    const Eigen::Vector2d d = q2 - q1;
-    const double c = std::cos(heading), s = std::sin(heading);
-    return {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
+    return detail::in_robot_frame(q2 - q1, heading);
   }
 };
 
@@ -49,9 +55,7 @@ struct PoseTargets {
     return d >= min_range && d <= max_range;
   }
   [[nodiscard]] Eigen::Vector2d encode(const State& q1, const Motion& q2) const {
-    const Eigen::Vector2d d = q2.position() - q1.position();
-    const double c = std::cos(q1.theta), s = std::sin(q1.theta);
-    return {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
+    return detail::in_robot_frame(q2.position() - q1.position(), q1.theta);
   }
 };
 
