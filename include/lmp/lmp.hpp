@@ -15,6 +15,8 @@
 #include <lmp/eval/metrics.hpp>
 #include <lmp/eval/subpaths.hpp>
 #include <lmp/experiment/door.hpp>
+#include <lmp/experiment/pair_result.hpp>
+#include <lmp/experiment/pair_store.hpp>
 #include <lmp/experiment/pairs.hpp>
 #include <lmp/experiment/paths.hpp>
 #include <lmp/experiment/report_json.hpp>
@@ -60,12 +62,14 @@
 #include <lmp/sim/diffdrive.hpp>
 #include <lmp/sim/execution.hpp>
 #include <lmp/sim/failure.hpp>
+#include <lmp/sim/tracking.hpp>
 #include <lmp/space/bounds.hpp>
 #include <lmp/space/concepts.hpp>
 #include <lmp/space/control.hpp>
 #include <lmp/space/r2.hpp>
 #include <lmp/space/se2.hpp>
 #include <lmp/space/so2.hpp>
+#include <lmp/space/travel_heading.hpp>
 #include <lmp/space/unicycle.hpp>
 #include <lmp/terrain/heightmap.hpp>
 #include <lmp/terrain/heightmap_io.hpp>
