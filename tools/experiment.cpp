@@ -143,15 +143,17 @@ nlohmann::json model_report(const std::vector<experiment::PathTrial>& trials, co
 
 // Writes experiment.json and the pictures into `dir` if every pair is in `store`; else says how
 // many are missing. Returns whether it wrote the report.
+// `map` is the experiment's map if the caller has it read already, else it is read from the parameters.
 bool write_report_if_complete(const experiment::PairStore& store, const nlohmann::json& parameters,
-                              const std::filesystem::path& dir) {
+                              const std::filesystem::path& dir, const Heightmap* map = nullptr) {
   const std::size_t n = parameters["pairs"].get<std::size_t>();
   if (const auto missing = store.missing(n); !missing.empty()) {
     std::cout << n - missing.size() << " of " << n << " pairs finished in " << store.directory().string()
               << "; the report follows when every shard has run (the last one writes it, or lmp experiment merge)\n";
     return false;
   }
-  const Heightmap map = map_of(parameters);
+  const std::optional<Heightmap> read = map ? std::nullopt : std::optional<Heightmap>(map_of(parameters));
+  const Heightmap& terrain = map ? *map : *read;
   std::vector<experiment::PathTrial> cnn, geometric;
   nlohmann::json pair_list = nlohmann::json::array();
   const bool baseline = !parameters["baseline_parameters"].is_null();
@@ -168,8 +170,8 @@ bool write_report_if_complete(const experiment::PairStore& store, const nlohmann
   }
   nlohmann::json report = parameters;
   report["start_goal_pairs"] = pair_list;
-  report["cnn"] = model_report(cnn, map, dir, "", "CNN");
-  if (baseline) report["geometric"] = model_report(geometric, map, dir, "geometric-", "geometric baseline");
+  report["cnn"] = model_report(cnn, terrain, dir, "", "CNN");
+  if (baseline) report["geometric"] = model_report(geometric, terrain, dir, "geometric-", "geometric baseline");
   write_json(dir / "experiment.json", report);
   std::cout << "wrote " << dir.string() << "/experiment.json and the pictures\n";
   return true;
@@ -268,7 +270,7 @@ int run_experiment(const Command& c) {
                },
                [&](std::size_t) { bar.add(1); });
   bar.finish();
-  write_report_if_complete(store, parameters, dir);
+  write_report_if_complete(store, parameters, dir, map.get());
   return 0;
 #endif
 }
