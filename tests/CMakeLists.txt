@@ -40,7 +40,7 @@ add_subdirectory(fuzz)
 # (scripts/setup installs it).
 find_package(mujoco QUIET)
 if(mujoco_FOUND)
-  add_executable(lmp_tests_mujoco sim/rover_test.cpp sim/diffdrive_mujoco_test.cpp)
+  add_executable(lmp_tests_mujoco sim/rover_test.cpp sim/rover_collection_test.cpp sim/diffdrive_mujoco_test.cpp)
   target_link_libraries(lmp_tests_mujoco PRIVATE lmp::lmp lmp_warnings lmp_test_main mujoco::mujoco)
   add_test(NAME "sim: MuJoCo rover and diffdrive cross-check" COMMAND lmp_tests_mujoco --test-case-exclude=rover\ easy*)
   # 400 simulated motions: a test of its own, to run beside the others.

@@ -14,6 +14,7 @@
 #include <lmp/model/geometric_json.hpp>
 #include <lmp/planner/plan_json.hpp>
 #include <lmp/model/geometric_model.hpp>
+#include <lmp/robots/rover.hpp>
 
 #include "commands.hpp"
 
@@ -63,7 +64,9 @@ Command baseline_command() {
 
 int run_baseline(const Command& c) {
   const data::Dataset d = data::read_dataset(c.text("data"));
-  if (d.manifest.setup != "rover") c.fail("the geometric baseline is for rover datasets; " + c.text("data") + " holds " + d.manifest.setup + " motions");
+  if (d.manifest.setup != RoverSetup::name && d.manifest.setup != RoverSe2Setup::name) {
+    c.fail("the geometric baseline is for rover and rover-se2 datasets; " + c.text("data") + " holds " + d.manifest.setup + " motions");
+  }
   const std::string split_name = c.text("split");
   const auto found = std::find(data::split_names.begin(), data::split_names.end(), split_name);
   if (found == data::split_names.end()) c.fail("--split must be train, validation or evaluation, got '" + split_name + "'");

@@ -25,18 +25,31 @@
 namespace lmp::cli {
 namespace {
 
-// Motions and success rate per split, once the dataset is complete.
-void print_summary(const data::Dataset& d) {
-  std::array<std::size_t, 3> motions{}, successes{}, terrains{};
-  for (const auto& t : d.manifest.terrains) ++terrains[std::size_t(t.split)];
-  for (const auto& r : d.motions) {
-    const auto s = std::size_t(d.manifest.terrains[r.terrain].split);
-    ++motions[s];
-    successes[s] += r.success;
+// Terrains, motions and successes of one group (a split, a terrain family).
+struct Tally {
+  std::size_t terrains = 0, motions = 0, successes = 0;
+  void print(const std::string& name) const {
+    std::printf("  %-12s %2zu terrains %8zu motions, %5.1f%% successful\n", name.c_str(), terrains, motions,
+                motions ? 100.0 * double(successes) / double(motions) : 0.0);
   }
-  for (std::size_t s = 0; s < 3; ++s) {
-    std::printf("  %-10s %2zu terrains %8zu motions, %5.1f%% successful\n", data::split_names[s], terrains[s], motions[s],
-                motions[s] ? 100.0 * double(successes[s]) / double(motions[s]) : 0.0);
+};
+
+// Motions and success rate per split and per terrain family, once the dataset is complete.
+void print_summary(const data::Dataset& d) {
+  std::array<Tally, 3> splits{};
+  std::map<std::string, Tally> families;
+  const auto family = [&](const data::TerrainRef& t) {
+    return t.generator == "family" ? std::string(to_string(t.family.family)) : t.generator;
+  };
+  for (const auto& t : d.manifest.terrains) ++splits[std::size_t(t.split)].terrains, ++families[family(t)].terrains;
+  for (const auto& r : d.motions) {
+    const auto& t = d.manifest.terrains[r.terrain];
+    for (Tally* tally : {&splits[std::size_t(t.split)], &families[family(t)]}) ++tally->motions, tally->successes += r.success;
+  }
+  for (std::size_t s = 0; s < 3; ++s) splits[s].print(data::split_names[s]);
+  if (families.size() > 1) {
+    std::printf("per terrain family:\n");
+    for (const auto& [name, tally] : families) tally.print(name);
   }
 }
 
@@ -48,8 +61,11 @@ Command collect_command() {
                        "per machine, all writing into the same --out) split the chunks between them.\n"
                        "The same seed gives the same dataset for any thread count or sharding.\n"
                        "  diffdrive: the kinematic differential drive with an arm, on random obstacle maps\n"
-                       "  rover:     a skid-steer rover in MuJoCo on the terrain families (needs MuJoCo)");
-  c.required("setup", "diffdrive|rover", "robot and simulator")
+                       "  rover:     a skid-steer rover in MuJoCo on the six terrain families (needs MuJoCo)\n"
+                       "  rover-se2: the rover turning in place, then tracking the line to its target, on\n"
+                       "             eleven families (also hills, walls and curbs, ramps, pits, mixed);\n"
+                       "             each motion records the pose where it ended");
+  c.required("setup", "diffdrive|rover|rover-se2", "robot and simulator")
       .required("terrains", "N", "terrains (split by terrain: 1/4 evaluation, 1/6 validation, the rest train)")
       .required("motions", "M", "motions in the whole dataset")
       .option("seed", "S", "random seed of terrains and motions", "0")
@@ -62,18 +78,24 @@ Command collect_command() {
 
 int run_collect(const Command& c) {
   const std::string setup = c.text("setup");
-  if (setup != "diffdrive" && setup != "rover") c.fail("--setup must be diffdrive or rover, got '" + setup + "'");
+  const bool rover = setup == RoverSetup::name || setup == RoverSe2Setup::name;
+  if (!rover && setup != DiffDriveSetup::name) c.fail("--setup must be diffdrive, rover or rover-se2, got '" + setup + "'");
 #ifndef LMP_HAVE_MUJOCO
-  if (setup == "rover") c.fail("this lmp was built without MuJoCo (apt-get install libmujoco-dev libqhull-dev, reconfigure)");
+  if (rover) c.fail("this lmp was built without MuJoCo (apt-get install libmujoco-dev libqhull-dev, reconfigure)");
 #endif
-  data::Manifest m = setup == "rover" ? data::Manifest::of<RoverSetup>() : data::Manifest::of<DiffDriveSetup>();
+  data::Manifest m = setup == RoverSetup::name      ? data::Manifest::of<RoverSetup>()
+                     : setup == RoverSe2Setup::name ? data::Manifest::of<RoverSe2Setup>()
+                                                    : data::Manifest::of<DiffDriveSetup>();
+  m.end_pose = setup == RoverSe2Setup::name;
   m.seed = c.seed("seed");
   m.motions = c.count("motions", std::int64_t(1) << 34);
   m.motions_per_chunk = c.count("chunk", 1'000'000);
   const int threads = int(c.count("threads", 256));
   const std::size_t terrains = c.count("terrains", 100'000);
 #ifdef LMP_HAVE_MUJOCO
-  m.terrains = setup == "rover" ? rover_terrains(terrains, m.seed) : diffdrive_terrains(terrains, m.seed);
+  m.terrains = setup == RoverSetup::name      ? rover_terrains(terrains, m.seed)
+               : setup == RoverSe2Setup::name ? rover_se2_terrains(terrains, m.seed)
+                                              : diffdrive_terrains(terrains, m.seed);
 #else
   m.terrains = diffdrive_terrains(terrains, m.seed);
 #endif
@@ -87,8 +109,8 @@ int run_collect(const Command& c) {
   ProgressBar progress("motions", plan.motions, plan.motions_done);
   const auto on_chunk = [&](std::size_t k) { progress.add(m.chunk_size(k)); };
 #ifdef LMP_HAVE_MUJOCO
-  if (setup == "rover") {
-    data::collect_chunks(dir, m, plan.missing, threads, RoverCollector{}, on_chunk);
+  if (rover) {
+    data::collect_chunks(dir, m, plan.missing, threads, RoverCollector{rover_parameters(setup)}, on_chunk);
   } else {
     data::collect_chunks(dir, m, plan.missing, threads, DiffDriveCollector{}, on_chunk);
   }

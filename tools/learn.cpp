@@ -30,6 +30,16 @@ std::string fixed(double v, int digits = 4) {
   return b;
 }
 
+// f.template operator()<Setup>() for the dataset's setup. \throws (Command::fail) for another.
+template <class F>
+int with_setup_of(const Command& c, const data::Dataset& d, F&& f) {
+  const std::string& setup = d.manifest.setup;
+  if (setup == RoverSetup::name) return f.template operator()<RoverSetup>();
+  if (setup == RoverSe2Setup::name) return f.template operator()<RoverSe2Setup>();
+  if (setup == DiffDriveSetup::name) return f.template operator()<DiffDriveSetup>();
+  c.fail(c.text("data") + " holds " + setup + " motions; this lmp trains and evaluates rover, rover-se2 and diffdrive");
+}
+
 void check_setup(const Command& c, const data::Dataset& d) {
   if (c.is_set("setup") && c.text("setup") != d.manifest.setup) {
     c.fail("--setup " + c.text("setup") + " does not match the dataset, which holds " + d.manifest.setup + " motions");
@@ -130,7 +140,7 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
   const auto table = calibration(scores, labels, 20);
   const auto pr = precision_recall(scores, labels, tau);
   // Durations in 1 s bins of prediction (the paper's plots), distances in 1 cm bins.
-  const bool rover = d.manifest.setup == "rover";
+  const bool rover = d.manifest.setup != DiffDriveSetup::name;
   const double regression_bin = rover ? 1.0 : 0.01;
   const double auc = roc_auc(scores, labels);
   const double ece = expected_calibration_error(table);
@@ -180,7 +190,7 @@ Command train_command() {
                      "loss; writes the best epoch's weights with metadata. Deterministic for a seed and\n"
                      "thread count.");
   c.required("data", "DIR", "dataset directory (lmp collect)")
-      .option("setup", "rover|diffdrive", "must match the dataset (default: the dataset's)")
+      .option("setup", "rover|rover-se2|diffdrive", "must match the dataset (default: the dataset's)")
       .required("out", "MODEL.safetensors", "weights to write")
       .option("epochs", "N", "most epochs", "30")
       .option("batch", "B", "mini-batch size", "64")
@@ -195,7 +205,7 @@ Command train_command() {
 int run_train(const Command& c) {
   const data::Dataset d = data::read_dataset(c.text("data"));
   check_setup(c, d);
-  return d.manifest.setup == "rover" ? train_with<RoverSetup>(c, d) : train_with<DiffDriveSetup>(c, d);
+  return with_setup_of(c, d, [&]<class Setup>() { return train_with<Setup>(c, d); });
 }
 
 Command eval_command() {
@@ -213,7 +223,7 @@ Command eval_command() {
 int run_eval(const Command& c) {
   const data::Dataset d = data::read_dataset(c.text("data"));
   const nn::Safetensors weights = nn::read_safetensors(c.text("weights"));
-  return d.manifest.setup == "rover" ? eval_with<RoverSetup>(c, d, weights) : eval_with<DiffDriveSetup>(c, d, weights);
+  return with_setup_of(c, d, [&]<class Setup>() { return eval_with<Setup>(c, d, weights); });
 }
 
 }  // namespace lmp::cli

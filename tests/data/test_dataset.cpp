@@ -51,8 +51,8 @@ TEST_CASE("dataset: manifest and chunks round-trip; chunks cycle through terrain
   const auto back = dir.read_manifest();
   CHECK(lmp::data::manifest_json(back) == lmp::data::manifest_json(m));
   CHECK(back.terrains[2].make().heights().isApprox(lmp::generate_terrain(m.terrains[2].family).heights()));
-  std::vector<lmp::data::MotionRecord> chunk{{0, 1.5, 2.25, -0.5, {0.08, 0.25}, true, 0.08, 0},
-                                             {0, 1.0, 1.0, 3.0, {-0.08, -0.5}, false, 0.02, 1}};
+  std::vector<lmp::data::MotionRecord> chunk{{0, 1.5, 2.25, -0.5, {0.08, 0.25}, true, 0.08, 0, 0, 0, 0},
+                                             {0, 1.0, 1.0, 3.0, {-0.08, -0.5}, false, 0.02, 1, 0, 0, 0}};
   for (std::size_t c = 0; c < 3; ++c) {
     if (c == 2) chunk.resize(1);
     for (auto& r : chunk) r.terrain = std::uint32_t(m.chunk_terrain(c));
@@ -70,6 +70,29 @@ TEST_CASE("dataset: manifest and chunks round-trip; chunks cycle through terrain
   std::filesystem::remove(dir.chunk_path(1));
   CHECK_THROWS_WITH_AS((void)lmp::data::read_dataset(tmp.path() / "d"), doctest::Contains("chunk 1 of 3 is missing"),
                        lmp::Error);
+}
+
+TEST_CASE("dataset: end poses round-trip where the manifest keeps them; older datasets read without") {
+  lmp::test::TempDir tmp;
+  auto m = small_manifest();
+  m.end_pose = true;
+  const lmp::data::DatasetDirectory dir(tmp.path() / "d");
+  dir.create_or_check(m);
+  const auto back = dir.read_manifest();
+  CHECK(back.end_pose);
+  CHECK(back.motion_values == 2);
+  CHECK(lmp::data::manifest_json(back)["columns"].back() == "end_theta");
+  lmp::data::MotionRecord r{0, 1, 1, 0, {0.3, 0.1}, false, 0, 1, 1.25, 0.75, -2.5};
+  dir.write_chunk(m, 0, {r, r});
+  const auto records = dir.read_chunk(m, 0);
+  CHECK(records[1].end_x == 1.25);
+  CHECK(records[1].end_y == 0.75);
+  CHECK(records[1].end_theta == -2.5);
+  // The same chunk read by a manifest without end poses has the wrong width.
+  CHECK_THROWS_WITH_AS((void)dir.read_chunk(small_manifest(), 0), doctest::Contains("expected 2 x 9"), lmp::Error);
+  CHECK_FALSE(lmp::data::parse_manifest(lmp::data::manifest_json(small_manifest()).dump(), "old").end_pose);
+  r.end_theta = NAN;
+  CHECK_THROWS_WITH_AS(dir.write_chunk(m, 0, {r, r}), doctest::Contains("not a finite float"), lmp::Error);
 }
 
 TEST_CASE("dataset: a robot's motions of any size, its own failure reasons and meanings round-trip") {
@@ -153,7 +176,7 @@ TEST_CASE("dataset: malformed manifests and chunks are rejected with a message n
   write_row({0, 1, 1, 0, 0.08f, 0, 0, 0.08f, 2});  // the manifest knows none and contact only
   CHECK_THROWS_WITH_AS((void)dir.read_chunk(m, 0), doctest::Contains("column failure: no such reason"), lmp::Error);
   // Records that do not fit the manifest are not written.
-  const lmp::data::MotionRecord fine{0, 1, 1, 0, {0.08, 0}, true, 0.08, 0};
+  const lmp::data::MotionRecord fine{0, 1, 1, 0, {0.08, 0}, true, 0.08, 0, 0, 0, 0};
   const auto with = [&](auto edit) {
     auto r = fine;
     edit(r);

@@ -30,6 +30,23 @@ double jump_fraction(const lmp::Heightmap& map, double jump) {
   return double(count) / double(h.rows() * (h.cols() - 1));
 }
 
+// Mean |h(r, c + d) - h(r, c)|: how much the ground changes over d cells.
+double mean_difference(const lmp::Heightmap& map, Eigen::Index d) {
+  const auto& h = map.heights();
+  return (h.rightCols(h.cols() - d) - h.leftCols(h.cols() - d)).abs().cast<double>().mean();
+}
+// Share of heights in [lo, hi].
+double share_between(const std::vector<float>& sorted, float lo, float hi) {
+  const auto n = std::upper_bound(sorted.begin(), sorted.end(), hi) - std::lower_bound(sorted.begin(), sorted.end(), lo);
+  return double(n) / double(sorted.size());
+}
+// Share of horizontal neighbour pairs whose slope (rise over run) lies in [lo, hi].
+double share_of_slopes(const lmp::Heightmap& map, double lo, double hi) {
+  const auto& h = map.heights();
+  const Eigen::ArrayXXd slope = (h.rightCols(h.cols() - 1) - h.leftCols(h.cols() - 1)).abs().cast<double>() / map.resolution();
+  return (slope >= lo && slope <= hi).cast<double>().mean();
+}
+
 }  // namespace
 
 TEST_CASE("simplex noise: bounded, zero-mean, continuous, seeded") {
@@ -118,6 +135,40 @@ TEST_CASE("terrain families: each has its own character") {
     const auto h = sorted_heights(make(lmp::TerrainFamily::bars));
     CHECK(quantile(h, 0.6) < 0.06f);
     CHECK(quantile(h, 0.99) > 0.3f);
+  }
+  SUBCASE("hills: smooth and large, no obstacles: heights 1 m apart differ by a fraction of the range") {
+    const auto map = make(lmp::TerrainFamily::hills);
+    CHECK(jump_fraction(map, 0.02) == 0.0);
+    CHECK(mean_difference(map, 40) < 0.15);  // 40 cells = 1 m
+    CHECK(mean_difference(map, 40) > 0.01);
+  }
+  SUBCASE("walls and curbs: mostly floor, walls at the full height, curbs a few centimetres high") {
+    const auto map = make(lmp::TerrainFamily::walls);
+    const auto h = sorted_heights(map);
+    CHECK(quantile(h, 0.6) < 0.03f);
+    CHECK(quantile(h, 0.999) > 0.95f);
+    CHECK(share_between(h, 0.03f, 0.13f) > 0.005);
+    CHECK(share_between(h, 0.2f, 0.9f) < 0.001);  // nothing between curbs and walls
+  }
+  SUBCASE("ramps: plateaus with ramps of 8-30 degrees up to them, and cliffs") {
+    const auto map = make(lmp::TerrainFamily::ramps);
+    CHECK(share_of_slopes(map, 0.12, 0.6) > 0.01);  // on ramps (tan 7 and 31 degrees)
+    CHECK(jump_fraction(map, 0.1) > 0.0);           // the plateaus' other sides
+    CHECK(quantile(sorted_heights(map), 0.25) < 0.05f);  // ground between them
+  }
+  SUBCASE("pits: level ground with pits, some steep and some bowls") {
+    const auto map = make(lmp::TerrainFamily::pits);
+    const auto h = sorted_heights(map);
+    CHECK(quantile(h, 0.5) > 0.95f);
+    CHECK(quantile(h, 0.02) < 0.8f);
+    CHECK(jump_fraction(map, 0.1) > 0.0);
+    CHECK(share_of_slopes(map, 0.1, 2.0) > 0.005);
+  }
+  SUBCASE("mixed: hills carrying walls, curbs, ramps and pits") {
+    const auto map = make(lmp::TerrainFamily::mixed);
+    const auto h = sorted_heights(map);
+    CHECK(quantile(h, 0.75) - quantile(h, 0.25) > 0.05f);  // the hills
+    CHECK(jump_fraction(map, 0.2) > 0.0);                   // walls and steep pits
   }
 }
 

@@ -45,7 +45,8 @@ struct TerrainRef {
 /// One labelled local motion from the pose (x, y, theta) on a terrain. What `motion` holds and
 /// `regression` means is the setup's (RobotSetup::motion_meaning, regression_meaning): the
 /// rover's target (x forward, y left) and duration, the diffdrive's control (v, omega) and
-/// distance. `failure` numbers the manifest's failure_reasons (0: none).
+/// distance. `failure` numbers the manifest's failure_reasons (0: none). The end pose, where
+/// the motion ended (success or not), is stored only by datasets whose manifest says end_pose.
 struct MotionRecord {
   std::uint32_t terrain = 0;
   double x = 0, y = 0, theta = 0;
@@ -53,14 +54,18 @@ struct MotionRecord {
   bool success = false;
   double regression = 0;  ///< finite: 0 where the setup has none (a failed rover motion)
   int failure = 0;
+  double end_x = 0, end_y = 0, end_theta = 0;
 };
 
-/// The columns of a dataset's chunks for motions of `motion_values` numbers:
-/// terrain, x, y, theta, motion0 .. motion{k-1}, success, regression, failure.
-inline std::vector<std::string> columns(std::size_t motion_values) {
+/// The columns of a dataset's chunks for motions of `motion_values` numbers: terrain, x, y,
+/// theta, motion0 .. motion{k-1}, success, regression, failure [, end_x, end_y, end_theta].
+inline std::vector<std::string> columns(std::size_t motion_values, bool end_pose = false) {
   std::vector<std::string> c{"terrain", "x", "y", "theta"};
   for (std::size_t k = 0; k < motion_values; ++k) c.push_back("motion" + std::to_string(k));
   for (const char* name : {"success", "regression", "failure"}) c.emplace_back(name);
+  if (end_pose) {
+    for (const char* name : {"end_x", "end_y", "end_theta"}) c.emplace_back(name);
+  }
   return c;
 }
 
@@ -75,6 +80,9 @@ struct Manifest {
   std::size_t motions = 0;            ///< in the whole dataset
   std::size_t motions_per_chunk = 1000;
   std::vector<TerrainRef> terrains{};
+  bool end_pose = false;  ///< the chunks hold each motion's end pose
+
+  [[nodiscard]] std::size_t width() const { return motion_values + (end_pose ? 10 : 7); }
 
   [[nodiscard]] std::size_t chunks() const { return (motions + motions_per_chunk - 1) / motions_per_chunk; }
   [[nodiscard]] std::size_t chunk_size(std::size_t c) const {
@@ -218,7 +226,7 @@ inline nlohmann::json manifest_json(const Manifest& m) {
           {"seed", m.seed},
           {"motions", m.motions},
           {"motions_per_chunk", m.motions_per_chunk},
-          {"columns", columns(m.motion_values)},
+          {"columns", columns(m.motion_values, m.end_pose)},
           {"motion", m.motion_meaning},
           {"regression", m.regression_meaning},
           {"failure_reasons", m.failure_reasons},
@@ -240,10 +248,12 @@ inline Manifest parse_manifest(std::string_view text, const std::string& name) {
   if (m.motions_per_chunk == 0 || m.motions_per_chunk > 10'000'000) throw Error(name + ": motions_per_chunk out of range");
   if (m.motions > std::size_t(1) << 40) throw Error(name + ": \"motions\" out of range");
   const auto names = detail::get<std::vector<std::string>>(j, "columns", name);
-  m.motion_values = names.size() >= 8 ? names.size() - 7 : 0;
-  if (m.motion_values == 0 || m.motion_values > 64 || names != columns(m.motion_values)) {
+  m.end_pose = !names.empty() && names.back() == "end_theta";
+  const std::size_t fixed = m.end_pose ? 10 : 7;
+  m.motion_values = names.size() > fixed ? names.size() - fixed : 0;
+  if (m.motion_values == 0 || m.motion_values > 64 || names != columns(m.motion_values, m.end_pose)) {
     throw Error(name + ": unexpected columns (this lmp reads terrain, x, y, theta, motion0 .. motionK, success, "
-                       "regression, failure)");
+                       "regression, failure [, end_x, end_y, end_theta])");
   }
   m.motion_meaning = detail::get<std::string>(j, "motion", name);
   m.regression_meaning = detail::get<std::string>(j, "regression", name);
@@ -302,7 +312,7 @@ class DatasetDirectory {
       throw Error(where + ": " + std::to_string(records.size()) + " records for a chunk of " +
                   std::to_string(c < m.chunks() ? m.chunk_size(c) : 0));
     }
-    const std::size_t width = m.motion_values + 7;
+    const std::size_t width = m.width();
     std::vector<float> values;
     values.reserve(records.size() * width);
     const auto put = [&](double v, std::size_t row) {
@@ -322,6 +332,9 @@ class DatasetDirectory {
       for (const double v : {double(r.terrain), r.x, r.y, r.theta}) put(v, i);
       for (const double v : r.motion) put(v, i);
       for (const double v : {r.success ? 1.0 : 0.0, r.regression, double(r.failure)}) put(v, i);
+      if (m.end_pose) {
+        for (const double v : {r.end_x, r.end_y, r.end_theta}) put(v, i);
+      }
     }
     const std::size_t shape[] = {records.size(), width};
     write_npy(chunk_path(c), shape, values);
@@ -331,7 +344,7 @@ class DatasetDirectory {
   [[nodiscard]] std::vector<MotionRecord> read_chunk(const Manifest& m, std::size_t c) const {
     const auto path = chunk_path(c);
     const NpyArray a = read_npy(path);
-    const auto names = columns(m.motion_values);
+    const auto names = columns(m.motion_values, m.end_pose);
     const std::size_t k = m.motion_values, success = k + 4, failure = k + 6;
     if (a.shape.size() != 2 || a.shape[1] != names.size() || a.shape[0] != m.chunk_size(c)) {
       std::string shape;
@@ -355,6 +368,7 @@ class DatasetDirectory {
       }
       records[i] = {std::uint32_t(row[0]), row[1], row[2], row[3], std::vector<double>(row + 4, row + 4 + k),
                     row[success] == 1, row[k + 5], int(row[failure])};
+      if (m.end_pose) records[i].end_x = row[k + 7], records[i].end_y = row[k + 8], records[i].end_theta = row[k + 9];
     }
     return records;
   }

@@ -35,7 +35,7 @@ struct DiffDriveCollector {
     records.reserve(log.size());
     for (const auto& s : log) {
       records.push_back({std::uint32_t(m.chunk_terrain(c)), s.start.x, s.start.y, s.start.theta, {s.control.v, s.control.omega},
-                         s.success, s.distance, int(s.success ? sim::Failure::none : sim::Failure::contact)});
+                         s.success, s.distance, int(s.success ? sim::Failure::none : sim::Failure::contact), 0, 0, 0});
     }
     return records;
   }

@@ -16,21 +16,29 @@
 #include <lmp/random.hpp>
 #include <lmp/terrain/heightmap.hpp>
 #include <lmp/terrain/simplex_noise.hpp>
+#include <lmp/terrain/terrain_features.hpp>
 
 namespace lmp {
 
-/// The procedural terrain families of Chavez-Garcia et al., "Learning ground traversability
-/// from simulations", RA-L 2018: superpositions of simplex noise at several scales, combined
-/// with gradients, thresholds and shapes.
-enum class TerrainFamily { bumps, holes, slope_rocks, steps, rails, bars };
+/// Procedural terrain families. The first six are those of Chavez-Garcia et al., "Learning
+/// ground traversability from simulations", RA-L 2018: superpositions of simplex noise at
+/// several scales, combined with gradients, thresholds and shapes. The last five, beyond it, are
+/// what robots meet outdoors and in built places: smooth large-scale hills, walls and curbs,
+/// plateaus reached by ramps, pits with steep or gentle walls, and all of these mixed on hills.
+enum class TerrainFamily { bumps, holes, slope_rocks, steps, rails, bars, hills, walls, ramps, pits, mixed };
 
-inline constexpr std::array<std::pair<TerrainFamily, std::string_view>, 6> terrain_family_names{{
+inline constexpr std::array<std::pair<TerrainFamily, std::string_view>, 11> terrain_family_names{{
     {TerrainFamily::bumps, "bumps"},
     {TerrainFamily::holes, "holes"},
     {TerrainFamily::slope_rocks, "slope_rocks"},
     {TerrainFamily::steps, "steps"},
     {TerrainFamily::rails, "rails"},
     {TerrainFamily::bars, "bars"},
+    {TerrainFamily::hills, "hills"},
+    {TerrainFamily::walls, "walls"},
+    {TerrainFamily::ramps, "ramps"},
+    {TerrainFamily::pits, "pits"},
+    {TerrainFamily::mixed, "mixed"},
 }};
 
 /// The family's name, as the command line spells it.
@@ -116,6 +124,67 @@ inline HeightArray bars(int cells, double resolution, double size, Rng& rng, con
   return h;
 }
 
+/// How many of a feature a map of this size holds, at `per_square_metre` (at least one).
+inline int feature_count(double size, double per_square_metre) {
+  return std::max(1, static_cast<int>(std::lround(per_square_metre * size * size)));
+}
+
+/// The families beyond the prior work, in metres before normalisation: features (walls, curbs,
+/// ramped plateaus, pits) on ground that undulates by 2 cm, or on hills for `mixed`.
+inline HeightArray built_terrain(TerrainFamily family, const TerrainParameters& p, Rng& rng, const SimplexNoise& n,
+                                 const SimplexNoise& fine) {
+  const int cells = p.cells;
+  const double res = p.size / cells, high = p.max_height;
+  const bool mixed = family == TerrainFamily::mixed;
+  HeightArray ground = field(cells, res, [&](double x, double y) {
+    if (!mixed) return 0.02 * (0.5 + 0.5 * n(x / 3.0, y / 3.0));
+    const double hills = 0.35 * high * (0.5 + 0.5 * n.layers<2>(x, y, {8.0, 3.0}, {0.7, 0.3}));
+    const double rocks = std::max(0.0, fine.layers<2>(x, y, {0.4, 0.15}, {0.7, 0.3}) - 0.5);
+    return hills + 0.5 * high * rocks;
+  });
+  HeightArray raised = HeightArray::Zero(cells, cells), depths = HeightArray::Zero(cells, cells);
+  const auto walls = [&](int count, double lo, double hi) {
+    for (int k = 0; k < count; ++k) {
+      add_block(raised, res, p.size, rng, uniform(rng, 1.0, 4.0), uniform(rng, 0.1, 0.3), high * uniform(rng, lo, hi));
+    }
+  };
+  const auto curbs = [&](int count) {  // 3-12 cm: the rover climbs up to about 6 cm
+    for (int k = 0; k < count; ++k) {
+      add_block(raised, res, p.size, rng, uniform(rng, 1.0, 5.0), uniform(rng, 0.15, 0.4), std::min(high, uniform(rng, 0.03, 0.12)));
+    }
+  };
+  const auto ramps = [&](int count, double lo, double hi) {  // ramps of 8-30 degrees
+    for (int k = 0; k < count; ++k) {
+      add_ramped_plateau(raised, res, p.size, rng, high * uniform(rng, lo, hi), uniform(rng, 0.14, 0.52));
+    }
+  };
+  const auto pits = [&](int count) {
+    for (int k = 0; k < count; ++k) {
+      const double radius = uniform(rng, 0.2, 0.8);
+      add_pit(depths, res, p.size, rng, radius, high * uniform(rng, 0.3, 1.0), uniform(rng, 0.03, std::min(0.5, radius)));
+    }
+  };
+  switch (family) {
+    case TerrainFamily::walls:
+      walls(feature_count(p.size, 0.16), 1.0, 1.0);
+      curbs(feature_count(p.size, 0.32));
+      break;
+    case TerrainFamily::ramps:
+      ramps(feature_count(p.size, 0.16), 0.3, 1.0);
+      break;
+    case TerrainFamily::pits:
+      pits(feature_count(p.size, 0.4));
+      break;
+    default:  // mixed
+      walls(feature_count(p.size, 0.06), 0.6, 1.0);
+      curbs(feature_count(p.size, 0.12));
+      ramps(feature_count(p.size, 0.06), 0.3, 0.6);
+      pits(feature_count(p.size, 0.12));
+      break;
+  }
+  return ground + raised - depths;
+}
+
 }  // namespace detail
 
 /// Generates a terrain of the given family: cells x cells heights in [0, max_height] metres,
@@ -184,6 +253,17 @@ inline Heightmap generate_terrain(const TerrainParameters& p) {
     }
     case TerrainFamily::bars:
       h = detail::bars(p.cells, res, p.size, rng, noise);
+      break;
+    case TerrainFamily::hills:  // smooth and large: slopes, not obstacles
+      h = detail::field(p.cells, res, [&](double x, double y) {
+        return noise.layers<3>(x, y, {12.0, 6.0, 2.5}, {0.6, 0.3, 0.1}) + 0.01 * detail_noise(x / 0.3, y / 0.3);
+      });
+      break;
+    case TerrainFamily::walls:
+    case TerrainFamily::ramps:
+    case TerrainFamily::pits:
+    case TerrainFamily::mixed:
+      h = detail::built_terrain(p.family, p, rng, noise, detail_noise);
       break;
   }
   detail::normalise(h);
