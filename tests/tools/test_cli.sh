@@ -42,7 +42,7 @@ grep -q "terrain" "$dir/out" && ok || bad "help lists the terrain command"
 expect_success "terrain help" "$lmp" terrain --help
 grep -q -- "--max-height" "$dir/out" && ok || bad "terrain help lists --max-height"
 expect_success "version" "$lmp" version
-for family in bumps holes slope_rocks steps rails bars; do
+for family in bumps holes slope_rocks steps rails bars hills walls ramps pits mixed; do
   expect_success "terrain $family" "$lmp" terrain --family "$family" --seed 3 --size 4 --cells 100 \
     --out "$dir/$family.npy" --picture "$dir/$family-picture.png"
   [[ -s "$dir/$family.npy" && -s "$dir/$family-picture.png" ]] && ok || bad "terrain $family wrote its files"
@@ -336,7 +336,7 @@ expect_success "collect resumes" collect --threads 2 --out "$dir/ds2"
 grep -q "2000 already there" "$dir/out" && ok || bad "collect: a resumed run skips the chunks already written"
 same_dataset "$dir/ds1" "$dir/ds2" && ok || bad "collect: a resumed run completes the same dataset"
 expect_error "collect: another dataset in the directory" "holds a different dataset" collect --seed 5 --out "$dir/ds1"
-expect_error "baseline: a diffdrive dataset" "is for rover datasets" "$lmp" baseline --data "$dir/ds1" --out "$dir/geo3.json"
+expect_error "baseline: a diffdrive dataset" "is for rover and rover-se2 datasets" "$lmp" baseline --data "$dir/ds1" --out "$dir/geo3.json"
 expect_error "collect: zero threads" "--threads must be in [1, 256]" collect --threads 0 --out "$dir/ds4"
 expect_error "collect: zero motions" "--motions must be in" "$lmp" collect --setup diffdrive --terrains 3 --motions 0 --out "$dir/ds4"
 expect_error "collect: two terrains" "at least 3 terrains" "$lmp" collect --setup diffdrive --terrains 2 --motions 10 --out "$dir/ds4"
@@ -347,11 +347,39 @@ if rover --out "$dir/rv1" >"$dir/out" 2>"$dir/err"; then
   ok
   expect_success "collect rover, 2 threads" rover --threads 2 --out "$dir/rv2"
   same_dataset "$dir/rv1" "$dir/rv2" && ok || bad "collect rover: the same seed gives the same dataset"
+  # The SE(2) rover's data: eleven families, one motion's end pose per record, success per family;
+  # lmp train and eval take it as rover-se2.
+  expect_success "collect rover-se2" "$lmp" collect --setup rover-se2 --terrains 11 --motions 22 --chunk 2 --seed 2 \
+    --threads 2 --out "$dir/se2-data"
+  grep -q "^per terrain family:" "$dir/out" && grep -q "^  mixed  .* 1 terrains  *2 motions" "$dir/out" && ok ||
+    bad "collect rover-se2 reports the success rate per terrain family ($(cat "$dir/out"))"
+  "$lmp_python" - "$dir/se2-data" <<'PY' && ok || bad "collect rover-se2: each record ends where the next chained one starts, or fails"
+import json, math, sys
+import numpy as np
+root = sys.argv[1]
+m = json.load(open(f"{root}/dataset.json"))
+assert m["setup"] == "rover-se2" and m["columns"][-3:] == ["end_x", "end_y", "end_theta"], m["columns"]
+assert len({t["parameters"]["family"] for t in m["terrains"]}) == 11
+rows = np.concatenate([np.load(f"{root}/chunks/chunk-{c:06d}.npy") for c in range(11)])
+col = {name: rows[:, k] for k, name in enumerate(m["columns"])}
+c, s = np.cos(col["theta"]), np.sin(col["theta"])
+target = np.stack([col["x"] + c * col["motion0"] - s * col["motion1"], col["y"] + s * col["motion0"] + c * col["motion1"]], 1)
+gap = np.hypot(*(np.stack([col["end_x"], col["end_y"]], 1) - target).T)
+ok = col["success"] == 1
+assert ok.any() and (gap[ok] <= 0.0501).all(), gap[ok]
+assert (gap[~ok] > 0.0499).all(), gap[~ok]  # a failed motion ended short of its target
+PY
+  expect_success "train rover-se2" "$lmp" train --data "$dir/se2-data" --setup rover-se2 --epochs 1 --out "$dir/se2.safetensors"
+  expect_success "eval rover-se2" "$lmp" eval --weights "$dir/se2.safetensors" --data "$dir/se2-data" --out "$dir/se2-eval.json"
+  expect_error "collect rover-se2: another dataset" "holds a different dataset" "$lmp" collect --setup rover-se2 \
+    --terrains 11 --motions 22 --chunk 2 --seed 3 --out "$dir/se2-data"
 elif grep -q "built without MuJoCo" "$dir/err"; then
   skip "collect rover: lmp was built without MuJoCo"  # it says so; the run reports as skipped
 else
   bad "collect rover: $(cat "$dir/err")"
 fi
+expect_error "collect: unknown setup" "--setup must be diffdrive, rover or rover-se2" "$lmp" collect --setup tank --terrains 3 \
+  --motions 10 --out "$dir/ds4"
 # --- lmp train, lmp eval -------------------------------------------------------------------
 train() { "$lmp" train --data "$dir/ds1" --epochs 2 --batch 32 --seed 3 "$@"; }
 # The chain learns: 2 epochs on 1,000 real motions lower the validation loss, and the trained
