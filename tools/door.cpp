@@ -42,13 +42,12 @@ Command door_command() {
       .option("door", "x,y", "centre of the opening", "2.5,2.5")
       .option("plans", "N", "plans, one per seed", "10")
       .option("runs", "R", "executions of each plan", "20")
-      .option("time", "S", "planning time per plan, seconds (none with --iterations alone)", "10")
-      .option("iterations", "N", "planning iterations per plan (default: none; alone: reproducible plans)")
       .option("threads", "T", "plans made at once", "1")
       .option("seed", "N", "first seed", "0")
       .option("position-noise", "M", "start position noise of each run, +- metres", "0.002")
       .option("heading-noise", "RAD", "start heading noise of each run, +- radians", "0.0175")
       .required("out", "DIR", "directory for door.json and paths.png");
+  budget_options(c, "per plan");
   return c;
 }
 
@@ -99,21 +98,21 @@ int run_door(const Command& c) {
   }
   const std::filesystem::path dir = c.text("out");
   std::filesystem::create_directories(dir);
-  write_json(dir / "door.json", {{"map", c.text("map")},
-                                 {"weights", c.text("weights")},
-                                 {"plans", n},
-                                 {"runs_per_plan", runs},
-                                 {"planning_seconds", budget.max_wall_seconds},
-                                 {"planning_iterations", budget_iterations_json(budget)},
-                                 {"solved", report.solved},
-                                 {"mean_predicted_success", report.mean_predicted},
-                                 {"position_noise", noise.position},
-                                 {"heading_noise", noise.heading},
-                                 {"observed_success", report.observed},
-                                 {"observed_success_open_loop", open_report.observed},
-                                 {"plans_through_the_door", report.through_door},
-                                 {"plans_left_of_centre", report.left_of_centre},
-                                 {"trials", plans}});
+  nlohmann::json summary{{"map", c.text("map")},
+                         {"weights", c.text("weights")},
+                         {"plans", n},
+                         {"runs_per_plan", runs},
+                         {"solved", report.solved},
+                         {"mean_predicted_success", report.mean_predicted},
+                         {"position_noise", noise.position},
+                         {"heading_noise", noise.heading},
+                         {"observed_success", report.observed},
+                         {"observed_success_open_loop", open_report.observed},
+                         {"plans_through_the_door", report.through_door},
+                         {"plans_left_of_centre", report.left_of_centre},
+                         {"trials", plans}};
+  summary.update(budget_json(budget));
+  write_json(dir / "door.json", summary);
   write_png(dir / "paths.png", experiment::door_picture(trials, *map));
   std::cout << report.solved << " of " << n << " plans solved; predicted success " << report.mean_predicted
             << ", observed " << report.observed << " tracked with feedback, " << open_report.observed

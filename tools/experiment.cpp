@@ -39,18 +39,18 @@ namespace {
 // decides the pairs and their trials (not the threads or the shard).
 nlohmann::json parameters_of(const Command& c, const Budget& budget) {
   const auto optional_text = [&](const char* name) { return c.is_set(name) ? nlohmann::json(c.text(name)) : nlohmann::json(nullptr); };
-  return {{"setup", c.text("setup")},
-          {"map", c.text("map")},
-          {"resolution", c.positive("resolution")},
-          {"height_scale", c.positive("height-scale")},
-          {"mask", optional_text("mask")},
-          {"weights", c.text("weights")},
-          {"baseline_parameters", optional_text("baseline")},
-          {"pairs", c.count("pairs", 1'000'000)},
-          {"min_distance", c.positive("min-distance")},
-          {"planning_seconds", std::isfinite(budget.max_wall_seconds) ? nlohmann::json(budget.max_wall_seconds) : nlohmann::json(nullptr)},
-          {"planning_iterations", budget_iterations_json(budget)},
-          {"seed", c.seed("seed")}};
+  nlohmann::json p{{"setup", c.text("setup")},
+                   {"map", c.text("map")},
+                   {"resolution", c.positive("resolution")},
+                   {"height_scale", c.positive("height-scale")},
+                   {"mask", optional_text("mask")},
+                   {"weights", c.text("weights")},
+                   {"baseline_parameters", optional_text("baseline")},
+                   {"pairs", c.count("pairs", 1'000'000)},
+                   {"min_distance", c.positive("min-distance")},
+                   {"seed", c.seed("seed")}};
+  p.update(budget_json(budget));
+  return p;
 }
 
 // Stored parameters, checked for what the report needs. \throws lmp::Error naming `where`.
@@ -200,12 +200,11 @@ Command experiment_command() {
       .option("baseline", "MODEL.json", "also plan and run every pair with this geometric baseline (lmp baseline)")
       .option("pairs", "N", "start/goal pairs", "100")
       .option("min-distance", "M", "least distance between start and goal", "3")
-      .option("time", "S", "planning time per pair, seconds (none with --iterations alone)", "10")
-      .option("iterations", "N", "planning iterations per pair (default: none; alone: reproducible plans)")
       .option("threads", "T", "pairs planned and executed at once", "1")
       .option("seed", "N", "random seed of the pairs and planners", "0")
       .option("shard", "i/n", "run only the pairs k with k mod n = i", "0/1")
       .required("out", "DIR", "directory for experiment.json, the pictures and the finished pairs (DIR/pairs)");
+  budget_options(c, "per pair");
   return c;
 }
 

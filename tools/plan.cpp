@@ -180,11 +180,10 @@ Command plan_command() {
       .option("planner", "rrt|rrtstar|sst", "planner (default: rrtstar rover, sst diffdrive)")
       .option("tau", "T", "feasibility threshold in (0, 1) (default: 0.5 rover, 0.98 diffdrive)")
       .option("range", "M", "rover: longest motion in metres", "0.45")
-      .option("time", "S", "wall-clock budget in seconds (none with --iterations alone)", "10")
-      .option("iterations", "N", "iteration budget (default: none; alone: reproducible plans)")
       .option("seed", "N", "random seed; the same seed gives the same plan", "0")
       .required("out", "PLAN.json", "plan to write")
       .option("picture", "PLAN.png", "picture to write");
+  budget_options(c, "of the plan");
   return c;
 }
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <charconv>
+#include <cmath>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -86,18 +87,36 @@ inline experiment::StartNoise start_noise(const Command& c, bool rover) {
   return n;
 }
 
-/// The planning budget from --time (wall-clock seconds, 10 by default) and --iterations: with
-/// both, whichever ends first; --iterations alone is the only limit, so that runs reproduce.
+/// The planning budget from --time, --clock and --iterations: --time counts wall-clock seconds,
+/// or with --clock cpu the planning thread's CPU seconds, which a loaded or shared machine does
+/// not shorten (shards of an experiment on busy hosts get the same search). With --time and
+/// --iterations, whichever ends first; --iterations alone is the only limit, so runs reproduce.
 inline Budget planning_budget(const Command& c) {
   Budget b;
   if (c.is_set("iterations")) b.max_iterations = std::size_t(c.count("iterations", std::int64_t(1) << 40));
-  if (!c.is_set("iterations") || c.is_set("time")) b.max_wall_seconds = c.positive("time");
+  const std::string clock = c.text("clock");
+  if (clock != "wall" && clock != "cpu") c.fail("--clock must be wall or cpu, got '" + clock + "'");
+  if (!c.is_set("iterations") || c.is_set("time")) (clock == "cpu" ? b.max_cpu_seconds : b.max_wall_seconds) = c.positive("time");
   return b;
 }
 
-/// The iteration budget in a report: null when there is none.
-inline nlohmann::json budget_iterations_json(const Budget& b) {
-  return b.max_iterations == std::numeric_limits<std::size_t>::max() ? nlohmann::json(nullptr) : nlohmann::json(b.max_iterations);
+/// Declares --time, --clock and --iterations, the options planning_budget reads.
+inline Command& budget_options(Command& c, const std::string& per) {
+  return c.option("time", "S", "planning time " + per + ", seconds (none with --iterations alone)", "10")
+      .option("clock", "wall|cpu", "what --time counts: wall-clock or the planning thread's CPU seconds", "wall")
+      .option("iterations", "N", "planning iterations " + per + " (default: none; alone: reproducible plans)");
+}
+
+/// A budget in a report: planning_seconds and planning_iterations (null where there is no such
+/// limit) and, for a CPU-time budget only, "planning_clock": "cpu" (reports of wall-clock
+/// budgets stay as they were).
+inline nlohmann::json budget_json(const Budget& b) {
+  const auto limit = [](auto value, auto none) { return value == none ? nlohmann::json(nullptr) : nlohmann::json(value); };
+  const bool cpu = std::isfinite(b.max_cpu_seconds);
+  nlohmann::json j{{"planning_seconds", limit(cpu ? b.max_cpu_seconds : b.max_wall_seconds, std::numeric_limits<double>::infinity())},
+                   {"planning_iterations", limit(b.max_iterations, std::numeric_limits<std::size_t>::max())}};
+  if (cpu) j["planning_clock"] = "cpu";
+  return j;
 }
 
 inline Heightmap read_map(const Command& c) {

@@ -144,6 +144,8 @@ expect_error "plan: tau 0" "--tau must lie in (0, 1)" plan_rover --tau 0
 expect_error "plan: tau 1" "--tau must lie in (0, 1)" plan_rover --tau 1
 expect_error "plan: tau NaN" "needs a finite number" plan_rover --tau nan
 expect_error "plan: zero time" "--time' must be positive" plan_rover --time 0
+expect_error "plan: unknown clock" "--clock must be wall or cpu, got 'moon'" plan_rover --clock moon
+expect_success "plan rover on a CPU-time budget" plan_rover --clock cpu --time 0.5 --out "$dir/cpu.json"
 expect_error "plan: negative time" "--time' must be positive" plan_rover --time -1
 expect_error "plan: zero iterations" "--iterations must be in [1, " plan_rover --iterations 0
 expect_error "plan: zero resolution" "--resolution' must be positive" plan_rover --resolution 0
@@ -269,6 +271,7 @@ expect_error "merge: a shard alone" "2 of 4 pairs are missing (the first: pair 1
 expect_success "merge: two shards" "$lmp" experiment merge --out "$dir/e4s0" --from "$dir/e4s1"
 cmp -s "$dir/e4/experiment.json" "$dir/e4s0/experiment.json" && ok || bad "experiment: merged shards report what one run does"
 expect_error "experiment: other options into the same directory" '"seed": 0 there, 1 here' experiment4 --seed 1 --out "$dir/e4"
+expect_error "experiment: another clock into the same directory" '"planning_clock"' experiment4 --clock cpu --out "$dir/e4"
 expect_error "experiment: malformed shard" "--shard needs i/n with 0 <= i < n" experiment4 --shard 2/2 --out "$dir/e4x"
 expect_error "merge: not an experiment" "no parameters.json" "$lmp" experiment merge --out "$dir/nothing"
 expect_success "experiment: shard 0/2 of another seed" experiment --pairs 4 --seed 3 --shard 0/2 --out "$dir/e4o"
