@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <lmp/nn/architectures.hpp>
+#include <lmp/nn/bf16_net.hpp>
 #include <lmp/random.hpp>
 
 #ifdef LMP_BENCH_LIBTORCH
@@ -51,6 +52,20 @@ void bench_full(benchmark::State& state) {
     for (std::size_t k = 0; k < batch; ++k) {
       benchmark::DoNotOptimize(f.net.evaluate(f.patches[k].data(), f.motions[k], f.ws));
     }
+  }
+  rates(state, double(batch), double(Net::feature_flops + Net::head_flops));
+}
+
+// The same network with its convolutions in bfloat16 (nn::Bf16Net; skipped without AVX-512 BF16).
+template <class Net>
+void bench_full_bf16(benchmark::State& state) {
+  if (!lmp::nn::cpu_has_avx512_bf16()) return state.SkipWithError("this CPU lacks AVX-512 BF16");
+  Fixture<Net> f;
+  const lmp::nn::Bf16Net<Net> net(f.net);
+  typename lmp::nn::Bf16Net<Net>::Workspace ws;
+  const auto batch = std::size_t(state.range(0));
+  for (auto _ : state) {
+    for (std::size_t k = 0; k < batch; ++k) benchmark::DoNotOptimize(net.evaluate(f.patches[k].data(), f.motions[k], ws));
   }
   rates(state, double(batch), double(Net::feature_flops + Net::head_flops));
 }
@@ -111,14 +126,43 @@ void bench_fma_peak(benchmark::State& state) {
       benchmark::Counter(double(state.iterations()) * inner * chains * 16 * 2 * 1e-9, benchmark::Counter::kIsRate);
 }
 
+#if LMP_X86_BF16
+// The bfloat16 peak: 12 independent chains of vdpbf16ps (32 multiply-adds each).
+LMP_BF16_TARGET void bf16_peak_loop(benchmark::State& state) {
+  constexpr int chains = 12;
+  __m512 acc[chains];
+  for (int c = 0; c < chains; ++c) acc[c] = _mm512_set1_ps(float(c));
+  const __m512bh a = _mm512_cvtne2ps_pbh(_mm512_set1_ps(0.999f), _mm512_set1_ps(0.001f));
+  constexpr int inner = 1000;
+  for (auto _ : state) {
+    for (int i = 0; i < inner; ++i) {
+      for (int c = 0; c < chains; ++c) acc[c] = _mm512_dpbf16_ps(acc[c], a, a);
+    }
+    for (int c = 0; c < chains; ++c) benchmark::DoNotOptimize(acc[c]);
+  }
+  state.counters["GFLOP_per_s"] =
+      benchmark::Counter(double(state.iterations()) * inner * chains * 32 * 2 * 1e-9, benchmark::Counter::kIsRate);
+}
+#endif
+
+void bench_bf16_peak(benchmark::State& state) {
+#if LMP_X86_BF16
+  if (lmp::nn::cpu_has_avx512_bf16()) return bf16_peak_loop(state);
+#endif
+  state.SkipWithError("this CPU lacks AVX-512 BF16");
+}
+
 using DiffDrive = lmp::nn::DiffDriveNet<float>;
 using Rover = lmp::nn::RoverNet<float>;
 
 }  // namespace
 
 BENCHMARK(bench_fma_peak);
+BENCHMARK(bench_bf16_peak);
 BENCHMARK_TEMPLATE(bench_full, DiffDrive)->Arg(1)->Arg(64);
 BENCHMARK_TEMPLATE(bench_full, Rover)->Arg(1)->Arg(64);
+BENCHMARK_TEMPLATE(bench_full_bf16, DiffDrive)->Arg(1);
+BENCHMARK_TEMPLATE(bench_full_bf16, Rover)->Arg(1);
 BENCHMARK_TEMPLATE(bench_features, DiffDrive);
 BENCHMARK_TEMPLATE(bench_features, Rover);
 BENCHMARK_TEMPLATE(bench_head, DiffDrive);

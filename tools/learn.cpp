@@ -13,6 +13,7 @@
 #include <lmp/eval/metrics.hpp>
 #include <lmp/experiment/report_json.hpp>
 #include <lmp/planner/plan_json.hpp>
+#include <lmp/nn/bf16_net.hpp>
 #include <lmp/nn/weights.hpp>
 #include <lmp/version.hpp>
 #include <lmp/viz/eval_plots.hpp>
@@ -116,22 +117,35 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
   if (ids.empty()) c.fail("the dataset has no " + split_name + " terrains");
   const double tau = c.is_set("tau") ? c.real("tau") : Setup::tau;
   if (!(tau > 0 && tau < 1)) c.fail("--tau must lie in (0, 1), got " + c.text("tau"));
-  const auto [loss, scores] = data::score<Setup>(*net, set, ids, 1);
+  const std::string precision = c.text("precision");
+  if (precision != "fp32" && precision != "bf16") c.fail("--precision must be fp32 or bf16, got '" + precision + "'");
+  using Reduced = nn::Bf16Net<typename Setup::Net>;
+  const auto reduced = precision == "bf16" ? std::make_unique<Reduced>(*net) : nullptr;
+  if (reduced && !Reduced::accelerated()) std::cerr << "lmp eval: this CPU lacks AVX-512 BF16; bf16 runs in float\n";
+  auto [loss, scores] = data::score<Setup>(*net, set, ids, 1);  // the loss is the float network's
+  const std::vector<double> fp32_scores = reduced ? scores : std::vector<double>{};
   std::vector<bool> labels;
-  double abs_error = 0;
+  double abs_error = 0, largest_difference = 0;
   std::size_t labelled = 0;
   std::vector<double> predicted, truth;
-  // Regression: predictions again (score() keeps only the success probability).
+  // The network at the chosen precision (score() keeps only the float network's success).
   std::vector<float> patches;
   std::vector<nn::TrainingSample<typename Setup::Net>> samples;
   typename Setup::Net::Workspace ws;
-  for (std::size_t start = 0; start < ids.size(); start += 1024) {
+  typename Reduced::Workspace reduced_ws;
+  for (std::size_t start = 0, k = 0; start < ids.size(); start += 1024) {
     const auto part = std::span<const std::size_t>(ids).subspan(start, std::min<std::size_t>(1024, ids.size() - start));
     set.samples(part, patches, samples);
     for (const auto& s : samples) {
       labels.push_back(s.success);
+      const auto e = reduced ? reduced->evaluate(s.patch, s.motion, reduced_ws) : net->evaluate(s.patch, s.motion, ws);
+      if (reduced) {
+        largest_difference = std::max(largest_difference, std::abs(double(e.success) - scores[k]));
+        scores[k] = double(e.success);
+      }
+      ++k;
       if (!s.has_regression) continue;
-      predicted.push_back(double(net->evaluate(s.patch, s.motion, ws).regression));
+      predicted.push_back(double(e.regression));
       truth.push_back(double(s.regression));
       abs_error += std::abs(predicted.back() - truth.back());
       ++labelled;
@@ -146,7 +160,7 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
   const double ece = expected_calibration_error(table);
   std::size_t positives = 0;
   for (const bool l : labels) positives += l;
-  const nlohmann::json report{{"weights", c.text("weights")},
+  nlohmann::json report{{"weights", c.text("weights")},
                               {"data", c.text("data")},
                               {"split", split_name},
                               {"setup", d.manifest.setup},
@@ -163,6 +177,12 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
                               {"regression_labelled", labelled},
                               {"regression_bin_width", regression_bin},
                               {"regression_bins", experiment::regression_json(binned_regression(predicted, truth, regression_bin))}};
+  report["precision"] = precision;
+  if (reduced) {
+    report["bf16_accelerated"] = Reduced::accelerated();
+    report["fp32_auc"] = roc_auc(fp32_scores, labels);
+    report["largest_success_difference_from_fp32"] = largest_difference;
+  }
   write_json(c.text("out"), report);
   if (c.is_set("pictures")) {
     const std::filesystem::path dir = c.text("pictures");
@@ -178,7 +198,12 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
   std::cout << split_name << ": " << ids.size() << " motions (" << fixed(100.0 * double(positives) / double(ids.size()), 1)
             << "% successful): AUC " << fixed(auc) << ", ECE " << fixed(ece) << ", precision " << fixed(100 * pr.precision, 2)
             << "% and recall " << fixed(100 * pr.recall, 2) << "% at tau " << tau << ", regression MAE "
-            << fixed(labelled ? abs_error / double(labelled) : 0.0, 5) << "\nwrote " << c.text("out") << "\n";
+            << fixed(labelled ? abs_error / double(labelled) : 0.0, 5) << "\n";
+  if (reduced) {
+    std::cout << "bf16: float AUC " << fixed(double(report["fp32_auc"])) << ", success probabilities within "
+              << fixed(largest_difference, 5) << " of float\n";
+  }
+  std::cout << "wrote " << c.text("out") << "\n";
   return 0;
 }
 
@@ -215,6 +240,8 @@ Command eval_command() {
       .required("data", "DIR", "dataset directory")
       .option("split", "train|validation|evaluation", "which terrains", "evaluation")
       .option("tau", "T", "threshold for precision and recall (default: 0.98 diffdrive, 0.5 rover)")
+      .option("precision", "fp32|bf16", "the trunk's convolutions in float or bfloat16 (bf16 also reports the float\n"
+                                        "AUC and the largest change of a success probability)", "fp32")
       .required("out", "REPORT.json", "report to write")
       .option("pictures", "DIR", "also write roc.png, calibration.png and regression.png there");
   return c;

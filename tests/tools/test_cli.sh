@@ -420,6 +420,17 @@ expect_error "train: zero epochs" "--epochs must be in" train --epochs 0 --out "
 expect_error "train: negative learning rate" "--lr' must be positive" train --lr -1 --out "$dir/m3.safetensors"
 expect_error "train: no dataset" "nowhere/dataset.json: cannot open" "$lmp" train --data "$dir/nowhere" --out "$dir/m3.safetensors"
 expect_error "eval: wrong network" "RoverNet" "$lmp" eval --weights "$dir/rover.safetensors" --data "$dir/ds1" --out "$dir/r.json"
+# bfloat16 convolutions: the shipped rover model's success probabilities stay within 0.01 of
+# float on the evaluation terrains, and its AUC within 0.002 (measured: 0.0084 and 0.0000).
+expect_success "eval the shipped rover model in bf16" "$lmp" eval --weights "$models/rover.safetensors" \
+  --data "$models/../data/rover" --precision bf16 --out "$dir/rover-bf16.json"
+"$lmp_python" - "$dir/rover-bf16.json" <<'PY' && ok || bad "bf16: the rover model's estimates within 0.01 of float ($(cat "$dir/rover-bf16.json" | head -c 300))"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["precision"] == "bf16" and r["motions"] == 7500
+assert r["largest_success_difference_from_fp32"] <= 0.01 and abs(r["auc"] - r["fp32_auc"]) <= 0.002, r
+PY
+expect_error "eval: unknown precision" "--precision must be fp32 or bf16, got 'int4'" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --precision int4 --out "$dir/r.json"
 expect_error "eval: unknown split" "--split must be" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --split test --out "$dir/r.json"
 expect_error "eval: tau 1" "--tau must lie in (0, 1)" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --tau 1 --out "$dir/r.json"
 cmp -s "$dir/p2.png" "$dir/keep.png" && ok || bad "a failed command left the existing output untouched"

@@ -27,6 +27,7 @@ struct Conv2d {
   static_assert(InShape::height >= K && InShape::width >= K,
                 "nn::Conv2d: the kernel is larger than the input");
   static constexpr int in_channels = InShape::channels;
+  static constexpr int kernel = K, stride = S;
   static constexpr int out_height = (InShape::height - K) / S + 1;
   static constexpr int out_width = (InShape::width - K) / S + 1;
   static constexpr int pixels = out_height * out_width;
@@ -96,7 +97,14 @@ struct Conv2d {
         }
       }
     }
-    // Store the pixels that are real outputs, skipping the discarded columns.
+    store_wide<N>(acc, out, o0, p0);
+  }
+
+  /// Stores a block of wide pixels p0 .. p0 + N - 1 of channels o0 .. o0 + channel_block - 1
+  /// (acc[channel][pixel]), skipping the discarded columns: the pixels that are real outputs.
+  template <int N, class T>
+  static void store_wide(const T (&acc)[channel_block][N], T* out, int o0, int p0) {
+    constexpr int W = InShape::width;
     if (const int x = p0 % W; x + N <= out_width) {  // all in one row: whole-vector stores
       for (int ob = 0; ob < channel_block; ++ob) {
         T* dst = out + (std::size_t(o0 + ob) * out_height + std::size_t(p0 / W)) * out_width + std::size_t(x);
