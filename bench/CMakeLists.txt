@@ -14,6 +14,7 @@ endfunction()
 lmp_add_benchmark(bench_terrain)
 lmp_add_benchmark(bench_nn)
 lmp_add_benchmark(bench_planners)
+target_compile_definitions(bench_planners PRIVATE LMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the shipped model and maps
 lmp_add_benchmark(bench_sim)
 
 # OMPL as the baseline of bench_planners, built only when found (Debian: libompl-dev).

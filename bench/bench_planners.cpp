@@ -25,10 +25,13 @@
 #include <lmp/cost/edge_costs.hpp>
 #include <lmp/robots/diffdrive.hpp>
 #include <lmp/robots/rover.hpp>
+#include <lmp/nn/bf16_net.hpp>
 #include <lmp/nn/initialise.hpp>
+#include <lmp/nn/weights.hpp>
 #include <lmp/planner/rrt.hpp>
 #include <lmp/planner/rrt_star.hpp>
 #include <lmp/planner/sst.hpp>
+#include <lmp/terrain/heightmap_io.hpp>
 #include <lmp/terrain/obstacle_maps.hpp>
 #include <lmp/terrain/terrain_families.hpp>
 
@@ -414,6 +417,37 @@ void lmp_rrt_star_rovernet(benchmark::State& state) {
   }
 }
 
+// The SE(2) rover as it plans for real: the shipped RoverNet, its tau (0.5), rewires that
+// re-estimate children, on the held-out map maps/holes-10m.png; the trunk in float or bfloat16.
+template <class Net>
+void lmp_rrt_star_rovernet_se2(benchmark::State& state) {
+  using Setup = lmp::RoverSe2Setup;
+  Setup::Net trained;
+  lmp::nn::load_weights(trained, std::filesystem::path(LMP_SOURCE_DIR) / "models/rover.safetensors");
+  std::shared_ptr<const Net> net;
+  if constexpr (std::is_same_v<Net, Setup::Net>) {
+    net = std::make_shared<const Net>(trained);
+  } else {
+    if (!Net::accelerated()) return state.SkipWithError("this CPU lacks AVX-512 BF16");
+    net = std::make_shared<const Net>(trained);
+  }
+  auto map = std::make_shared<const lmp::Heightmap>(lmp::read_heightmap(
+      std::filesystem::path(LMP_SOURCE_DIR) / "maps/holes-10m.png", {.resolution = 0.02, .height_scale = 0.18}));
+  const lmp::TravelHeadingSpace<double> space(lmp::Box<double, 2>({0.7, 0.7}, {9.3, 9.3}));
+  for (auto _ : state) {
+    const std::size_t heap0 = heap_in_use;
+    lmp::RrtStar<Setup::Space, lmp::CnnModel<Net, lmp::PoseTargets>, lmp::SurvivalRisk> planner(
+        space, lmp::CnnModel<Net, lmp::PoseTargets>(net, map, Setup::geometry), {},
+        {.range = Setup::range, .tau = Setup::tau, .budget = {.max_iterations = std::size_t(state.range(0))}});
+    const double cpu0 = lmp::thread_cpu_seconds();
+    const auto plan = planner.solve({1, 1, 0}, {{9, 9, 0}, Setup::goal_tolerance});
+    const double cpu = lmp::thread_cpu_seconds() - cpu0;
+    report(state, plan.stats, cpu, plan.cost, heap_in_use - heap0);
+    state.counters["cpu_s"] = cpu;
+    state.counters["cpu_s/10k_nodes"] = cpu / double(plan.stats.tree_size) * 1e4;
+  }
+}
+
 // SST with the DiffDriveNet through the paper's door (untrained weights, tau = 0: the work of
 // the network is the same whatever it predicts).
 void lmp_sst_diffdrivenet(benchmark::State& state) {
@@ -463,4 +497,7 @@ BENCHMARK_TEMPLATE(ompl_sst, DoorRoom)->Iterations(1)->Unit(benchmark::kMillisec
 BENCHMARK_TEMPLATE(ompl_sst, BusyDoorRoom<100>)->Iterations(1)->Unit(benchmark::kMillisecond);
 #endif
 BENCHMARK(lmp_rrt_star_rovernet)->Arg(10'500)->Iterations(1)->Unit(benchmark::kMillisecond);
+using RoverNet = lmp::RoverSe2Setup::Net;
+BENCHMARK_TEMPLATE(lmp_rrt_star_rovernet_se2, RoverNet)->Arg(20'000)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(lmp_rrt_star_rovernet_se2, lmp::nn::Bf16Net<RoverNet>)->Arg(20'000)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(lmp_sst_diffdrivenet)->Iterations(1)->Unit(benchmark::kMillisecond);

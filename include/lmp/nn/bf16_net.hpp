@@ -13,6 +13,7 @@
 #include <lmp/nn/bf16.hpp>
 #include <lmp/nn/conv2d_bf16.hpp>
 #include <lmp/nn/local_motion_net.hpp>
+#include <lmp/nn/max_pool2d.hpp>
 
 namespace lmp::nn {
 
@@ -21,6 +22,14 @@ template <class L>
 struct is_direct_conv : std::false_type {};
 template <class In, int OutC, int K>
 struct is_direct_conv<Conv2d<In, OutC, K, 1>> : std::true_type {};
+template <class L>
+struct is_pool_2x2 : std::false_type {};
+template <class In>
+struct is_pool_2x2<MaxPool2d<In, 2, 2>> : std::true_type {};
+template <class L>
+struct is_relu : std::false_type {};
+template <class S>
+struct is_relu<Relu<S>> : std::true_type {};
 }  // namespace detail
 
 /// A LocalMotionNet whose trunk convolutions run in bfloat16 (Bf16Conv2d: inputs and weights
@@ -37,6 +46,22 @@ class Bf16Net {
 
   template <std::size_t I>
   static constexpr bool converted = detail::is_direct_conv<LayerAt<I>>::value;
+  // Layer I, a converted convolution, runs with the 2 x 2 pool and the ReLU after it.
+  template <std::size_t I>
+  static constexpr bool fused = [] {
+    if constexpr (converted<I> && I + 2 < count) {
+      return detail::is_pool_2x2<LayerAt<I + 1>>::value && detail::is_relu<LayerAt<I + 2>>::value &&
+             Bf16Conv2d<LayerAt<I>>::can_pool;
+    }
+    return false;
+  }();
+  // Layer I ran within a fused convolution before it.
+  template <std::size_t I>
+  static constexpr bool skipped = [] {
+    if constexpr (I >= 2) return fused<I - 1> || fused<I - 2>;
+    if constexpr (I == 1) return fused<0>;
+    return false;
+  }();
   // Packed weights of the converted layers, and the largest pair buffer among them.
   static constexpr auto packed_offsets = []<std::size_t... I>(std::index_sequence<I...>) {
     constexpr std::array<std::size_t, count> sizes{[] {
@@ -122,6 +147,15 @@ class Bf16Net {
          const float* in = I == 0 ? patch : t.activations.data() + Trunk::activation_offsets[I == 0 ? 0 : I - 1];
          float* out = t.activations.data() + Trunk::activation_offsets[I];
          const float* p = params + Trunk::parameter_offsets[I];
+#if LMP_X86_BF16
+         if constexpr (vector && skipped<I>) {
+           return;
+         } else if constexpr (vector && fused<I>) {  // into the ReLU's output
+           Bf16Conv2d<LayerAt<I>>::forward_pooled(packed_.data() + packed_offsets[I], p + LayerAt<I>::weight_count, in,
+                                                  t.activations.data() + Trunk::activation_offsets[I + 2], ws.pairs.data());
+           return;
+         }
+#endif
          if constexpr (converted<I>) {
            using Conv = Bf16Conv2d<LayerAt<I>>;
            const float* bias = p + LayerAt<I>::weight_count;

@@ -103,7 +103,7 @@ struct Conv2d {
   /// Stores a block of wide pixels p0 .. p0 + N - 1 of channels o0 .. o0 + channel_block - 1
   /// (acc[channel][pixel]), skipping the discarded columns: the pixels that are real outputs.
   template <int N, class T>
-  static void store_wide(const T (&acc)[channel_block][N], T* out, int o0, int p0) {
+  [[gnu::always_inline]] static inline void store_wide(const T (&acc)[channel_block][N], T* out, int o0, int p0) {
     constexpr int W = InShape::width;
     if (const int x = p0 % W; x + N <= out_width) {  // all in one row: whole-vector stores
       for (int ob = 0; ob < channel_block; ++ob) {

@@ -98,6 +98,30 @@ struct Bf16Conv2d {
       for (; p0 < Conv::wide_pixels; ++p0) scalar_pixel(packed, bias, pairs, out, o0, p0);
     }
   }
+
+  /// Whether forward_pooled() applies: the pooled rows hold at least 8 outputs.
+  static constexpr bool can_pool = W >= 16 && Conv::out_width / 2 >= 8;
+  static constexpr int pooled_height = Conv::out_height / 2, pooled_width = Conv::out_width / 2;
+
+  /// The layer, a 2 x 2 max-pool of stride 2 and a ReLU at once (the trunk's blocks): output
+  /// rows 2i and 2i + 1 are computed together, 16 columns at a time, and only the pooled,
+  /// rectified values stored (channels x pooled_height x pooled_width). Equal to forward()
+  /// followed by the pool and the ReLU, bit for bit.
+  LMP_BF16_TARGET static void forward_pooled(const std::uint32_t* packed, const float* bias, const float* in,
+                                             float* out, std::uint32_t* pairs)
+    requires can_pool
+  {
+    pair_input(in, pairs);
+    constexpr int last = 2 * pooled_width - 16;  // even: a last step shifted back
+    for (int o0 = 0; o0 < out_channels; o0 += channel_block) {
+      for (int i = 0; i < pooled_height; ++i) {
+        for (int x0 = 0;; x0 = std::min(x0 + 16, last)) {
+          pooled_block(packed, bias, pairs, out, o0, i, x0);
+          if (x0 == last) break;
+        }
+      }
+    }
+  }
 #endif
 
  private:
@@ -183,6 +207,34 @@ struct Bf16Conv2d {
         for (int v = 0; v < V; ++v) _mm512_storeu_ps(result[ob] + 16 * v, acc[ob][v]);
       }
       Conv::template store_wide<16 * V>(result, out, o0, p0);
+    }
+  }
+
+  // Pooled outputs x0 / 2 .. x0 / 2 + 7 of row i for the channel block at o0.
+  LMP_BF16_TARGET static void pooled_block(const std::uint32_t* packed, const float* bias, const std::uint32_t* pairs,
+                                           float* out, int o0, int i, int x0) {
+    const std::uint32_t* w = packed + std::size_t(o0 / channel_block) * units * channel_block;
+    const int p0 = 2 * i * W + x0;  // rows 2i and 2i + 1
+    __m512 top[channel_block], bottom[channel_block];
+    for (int ob = 0; ob < channel_block; ++ob) top[ob] = bottom[ob] = _mm512_set1_ps(bias[o0 + ob]);
+    for (int u = 0; u < units; ++u) {
+      const std::uint32_t* src = pairs + offsets[std::size_t(u)] + p0;
+      const __m512bh a = as_bf16(_mm512_loadu_si512(src)), b = as_bf16(_mm512_loadu_si512(src + W));
+      for (int ob = 0; ob < channel_block; ++ob) {
+        const __m512bh wv = as_bf16(_mm512_set1_epi32(int(w[std::size_t(u) * channel_block + std::size_t(ob)])));
+        top[ob] = _mm512_dpbf16_ps(top[ob], a, wv);
+        bottom[ob] = _mm512_dpbf16_ps(bottom[ob], b, wv);
+      }
+    }
+    const __m512i neighbour = _mm512_set_epi32(14, 15, 12, 13, 10, 11, 8, 9, 6, 7, 4, 5, 2, 3, 0, 1);
+    const __m512i evens = _mm512_set_epi32(14, 12, 10, 8, 6, 4, 2, 0, 14, 12, 10, 8, 6, 4, 2, 0);
+    constexpr __mmask16 all = 0xFFFF;  // the maskz forms: GCC 12 warns of the plain ones' undefined source
+    for (int ob = 0; ob < channel_block; ++ob) {
+      const __m512 rows = _mm512_maskz_max_ps(all, top[ob], bottom[ob]);
+      const __m512 window = _mm512_maskz_max_ps(all, rows, _mm512_maskz_permutexvar_ps(all, neighbour, rows));
+      const __m512 pooled = _mm512_maskz_max_ps(all, _mm512_maskz_permutexvar_ps(all, evens, window), _mm512_setzero_ps());
+      float* dst = out + (std::size_t(o0 + ob) * pooled_height + std::size_t(i)) * pooled_width + std::size_t(x0 / 2);
+      _mm512_mask_storeu_ps(dst, __mmask16(0x00FF), pooled);  // lanes 0-7
     }
   }
 
