@@ -424,13 +424,10 @@ void lmp_rrt_star_rovernet_se2(benchmark::State& state) {
   using Setup = lmp::RoverSe2Setup;
   Setup::Net trained;
   lmp::nn::load_weights(trained, std::filesystem::path(LMP_SOURCE_DIR) / "models/rover.safetensors");
-  std::shared_ptr<const Net> net;
-  if constexpr (std::is_same_v<Net, Setup::Net>) {
-    net = std::make_shared<const Net>(trained);
-  } else {
+  if constexpr (!std::is_same_v<Net, Setup::Net>) {
     if (!Net::accelerated()) return state.SkipWithError("this CPU lacks AVX-512 BF16");
-    net = std::make_shared<const Net>(trained);
   }
+  const auto net = std::make_shared<const Net>(trained);
   auto map = std::make_shared<const lmp::Heightmap>(lmp::read_heightmap(
       std::filesystem::path(LMP_SOURCE_DIR) / "maps/holes-10m.png", {.resolution = 0.02, .height_scale = 0.18}));
   const lmp::TravelHeadingSpace<double> space(lmp::Box<double, 2>({0.7, 0.7}, {9.3, 9.3}));

@@ -4,9 +4,9 @@
 """Writes the held-out rover maps that lmp's own terrain generators did not make (so that their
 character differs from the training data's), as 16-bit grey PNGs: 10 m x 10 m at 2 cm.
 
-  outdoor-10m.png  (--height-scale 0.8) smooth hills rising 0.8 m over the map, a 0.45 m wall,
+  outdoor-10m.png  (--height-scale 1.4) smooth hills rising 0.8 m over the map, a 0.45 m wall,
                    a ramp up to a 0.3 m plateau, a 0.35 m deep pit and a curb
-  yard-10m.png     (--height-scale 0.5) a yard of terraces 5-15 cm apart, scattered rocks, a
+  yard-10m.png     (--height-scale 0.5) a yard of terraces at 0, 5, 10 and 15 cm, scattered rocks, a
                    kerbed path and a low wall
 
 Run from the repository root: python3 maps/make_maps.py (numpy only; deterministic).
@@ -39,11 +39,12 @@ def rectangle(cx, cy, angle, half_u, half_v):
 
 
 def outdoor():
-    # Two broad hills and a valley: Gaussian bumps 2.5-3.5 m wide, 0.8 m from lowest to highest.
+    # Two broad hills and a hollow (Gaussians 1.2-2.2 m wide), 0.8 m from lowest to highest; the
+    # features stand on them (sizes in metres above or below the ground where they are).
     h = 0.55 * np.exp(-((x - 3) ** 2 + (y - 7) ** 2) / (2 * 2.2**2))
     h += 0.45 * np.exp(-((x - 7.5) ** 2 + (y - 3) ** 2) / (2 * 1.8**2))
     h -= 0.2 * np.exp(-((x - 6.5) ** 2 + (y - 7.5) ** 2) / (2 * 1.2**2))
-    h = (h - h.min()) / (h.max() - h.min()) * 0.45
+    h = (h - h.min()) / (h.max() - h.min()) * 0.8
     ground = h.copy()
     inside, _, _ = rectangle(5.2, 5.0, 1.2, 1.6, 0.1)  # a wall
     h[inside] = ground[inside] + 0.45
@@ -54,13 +55,12 @@ def outdoor():
     h -= 0.35 * np.clip((1.0 - r) / 0.2, 0, 1)
     inside, _, _ = rectangle(7.0, 1.2, -0.2, 2.0, 0.15)  # a curb, 6 cm
     h[inside] += 0.06
-    h -= h.min()
-    return h * (0.8 / h.max())
+    return h - h.min()
 
 
 def yard():
     rng = np.random.default_rng(4)
-    # Terraces: three levels 5-15 cm apart, separated by straight edges.
+    # Terraces: levels 0, 5, 10 and 15 cm, separated by straight edges.
     h = np.where(x + 0.3 * y > 4.0, 0.05, 0.0) + np.where(y - 0.5 * x > 4.5, 0.10, 0.0)
     rocks = np.zeros_like(h)
     for _ in range(250):  # rocks: 5-20 cm across, 3-12 cm high
@@ -77,5 +77,5 @@ def yard():
 
 
 if __name__ == "__main__":
-    write_png("maps/outdoor-10m.png", outdoor(), 0.8)
+    write_png("maps/outdoor-10m.png", outdoor(), 1.4)
     write_png("maps/yard-10m.png", yard(), 0.5)

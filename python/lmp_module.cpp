@@ -86,8 +86,9 @@ py::array_t<float> heights_to_numpy(const lmp::Heightmap& map) {
 template <class F>
 auto with_setup(const std::string& setup, F f) {
   if (setup == lmp::RoverSetup::name) return f(lmp::RoverSetup{});
+  if (setup == lmp::RoverSe2Setup::name) return f(lmp::RoverSe2Setup{});
   if (setup == lmp::DiffDriveSetup::name) return f(lmp::DiffDriveSetup{});
-  throw py::value_error("setup must be 'rover' or 'diffdrive', got '" + setup + "'");
+  throw py::value_error("setup must be 'rover', 'rover-se2' or 'diffdrive', got '" + setup + "'");
 }
 
 // Robot-centred patches of the setup at poses [n, 3] (x, y, theta), as [n, s, s] float32.
@@ -328,6 +329,15 @@ class Dataset {
     py::dict out;
     out["pose"] = pose, out["motion"] = motion, out["success"] = success, out["regression"] = regression;
     out["terrain"] = terrain, out["split"] = split, out["failure"] = failure;
+    if (dataset_.manifest.end_pose) {  // where each motion ended
+      py::array_t<double> end({py::ssize_t(n), py::ssize_t(3)});
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto& r = dataset_.motions[i];
+        end.mutable_at(py::ssize_t(i), 0) = r.end_x, end.mutable_at(py::ssize_t(i), 1) = r.end_y;
+        end.mutable_at(py::ssize_t(i), 2) = r.end_theta;
+      }
+      out["end_pose"] = end;
+    }
     out["failure_reasons"] = dataset_.manifest.failure_reasons;
     out["split_names"] = std::vector<std::string>(lmp::data::split_names.begin(), lmp::data::split_names.end());
     return out;
@@ -373,6 +383,7 @@ class Dataset {
 
   lmp::data::Dataset dataset_;
   mutable std::variant<std::monostate, std::unique_ptr<lmp::data::TrainingSet<lmp::RoverSetup>>,
+                       std::unique_ptr<lmp::data::TrainingSet<lmp::RoverSe2Setup>>,
                        std::unique_ptr<lmp::data::TrainingSet<lmp::DiffDriveSetup>>>
       set_;
 };
@@ -433,9 +444,9 @@ PYBIND11_MODULE(lmp, m) {
           return std::make_shared<lmp::Heightmap>(lmp::generate_terrain(p));
         },
         py::arg("family"), py::arg("size") = 10.0, py::arg("cells") = 500, py::arg("max_height") = 0.5, py::arg("seed") = 0,
-        "A procedural terrain: bumps, holes, slope_rocks, steps, rails or bars.");
+        "A procedural terrain: bumps, holes, slope_rocks, steps, rails, bars, hills, walls, ramps, pits or mixed.");
   m.def("setup_info", &setup_info, py::arg("setup"),
-        "What a setup ('rover' or 'diffdrive') is: patch and motion sizes, tau, meanings, training defaults.");
+        "What a setup ('rover', 'rover-se2' or 'diffdrive') is: patch and motion sizes, tau, meanings, training defaults.");
   m.def("patches", &patches, py::arg("map"), py::arg("poses"), py::arg("setup"),
         "Robot-centred patches [n, s, s] (float32) of the setup at poses [n, 3] (x, y, theta).");
 

@@ -66,7 +66,8 @@ Command collect_command() {
                        "             eleven families (also hills, walls and curbs, ramps, pits, mixed);\n"
                        "             each motion records the pose where it ended");
   c.required("setup", "diffdrive|rover|rover-se2", "robot and simulator")
-      .required("terrains", "N", "terrains (split by terrain: 1/4 evaluation, 1/6 validation, the rest train)")
+      .required("terrains", "N", "terrains (split 1/4 evaluation, 1/6 validation, the rest train: by terrain,\n"
+                                 "rover-se2 by round of its 11 families, so N a multiple of 11, e.g. 88)")
       .required("motions", "M", "motions in the whole dataset")
       .option("seed", "S", "random seed of terrains and motions", "0")
       .option("threads", "T", "worker threads", "1")

@@ -121,7 +121,9 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
   if (precision != "fp32" && precision != "bf16") c.fail("--precision must be fp32 or bf16, got '" + precision + "'");
   using Reduced = nn::Bf16Net<typename Setup::Net>;
   const auto reduced = precision == "bf16" ? std::make_unique<Reduced>(*net) : nullptr;
-  if (reduced && !Reduced::accelerated()) std::cerr << "lmp eval: this CPU lacks AVX-512 BF16; bf16 runs in float\n";
+  if (reduced && !Reduced::accelerated()) {
+    std::cerr << "lmp eval: this CPU lacks AVX-512 BF16; the bf16 arithmetic is computed without it (slowly)\n";
+  }
   auto [loss, scores] = data::score<Setup>(*net, set, ids, 1);  // the loss is the float network's
   const std::vector<double> fp32_scores = reduced ? scores : std::vector<double>{};
   std::vector<bool> labels;
@@ -138,7 +140,10 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
     set.samples(part, patches, samples);
     for (const auto& s : samples) {
       labels.push_back(s.success);
-      const auto e = reduced ? reduced->evaluate(s.patch, s.motion, reduced_ws) : net->evaluate(s.patch, s.motion, ws);
+      // Planners on such a CPU run the float network; the figures here are bf16's on any CPU.
+      const auto e = !reduced                 ? net->evaluate(s.patch, s.motion, ws)
+                     : Reduced::accelerated() ? reduced->evaluate(s.patch, s.motion, reduced_ws)
+                                              : reduced->head(reduced->features_without_avx512(s.patch, reduced_ws), s.motion);
       if (reduced) {
         largest_difference = std::max(largest_difference, std::abs(double(e.success) - scores[k]));
         scores[k] = double(e.success);

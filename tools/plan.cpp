@@ -224,7 +224,7 @@ int run_plan(const Command& c) {
 Command weights_command() {
   Command c("weights", "Writes a freshly initialised network for a setup (He-uniform weights, zero\n"
                        "biases): the starting point of training. Its estimates mean nothing yet.");
-  c.required("setup", "rover|diffdrive", "which network")
+  c.required("setup", "rover|rover-se2|diffdrive", "which network (rover-se2: the rover's)")
       .option("seed", "N", "random seed of the initialisation", "0")
       .required("out", "W.safetensors", "weights to write");
   return c;
@@ -238,14 +238,14 @@ int run_weights(const Command& c) {
     std::cout << "wrote " << c.text("out") << ": untrained " << Net::Arch::name << " (" << Net::parameter_count
               << " parameters)\n";
   };
-  if (setup == "rover") {
+  if (setup == RoverSetup::name || setup == RoverSe2Setup::name) {
     auto net = std::make_unique<RoverSetup::Net>();
     write(*net);
   } else if (setup == "diffdrive") {
     auto net = std::make_unique<DiffDriveSetup::Net>();
     write(*net);
   } else {
-    c.fail("--setup must be rover or diffdrive, got '" + setup + "'");
+    c.fail("--setup must be rover, rover-se2 or diffdrive, got '" + setup + "'");
   }
   return 0;
 }

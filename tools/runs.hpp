@@ -96,6 +96,7 @@ inline Budget planning_budget(const Command& c) {
   if (c.is_set("iterations")) b.max_iterations = std::size_t(c.count("iterations", std::int64_t(1) << 40));
   const std::string clock = c.text("clock");
   if (clock != "wall" && clock != "cpu") c.fail("--clock must be wall or cpu, got '" + clock + "'");
+  if (clock == "cpu" && c.is_set("iterations") && !c.is_set("time")) c.fail("--clock cpu needs --time (it says what --time counts)");
   if (!c.is_set("iterations") || c.is_set("time")) (clock == "cpu" ? b.max_cpu_seconds : b.max_wall_seconds) = c.positive("time");
   return b;
 }

@@ -121,29 +121,87 @@ TEST_CASE("bf16 convolution: the rounded inputs' exact convolution, and the vect
   SUBCASE("one channel, 3 x 3 (an odd tap paired with zero)") { check_layer<Conv2d<Shape<1, 30, 30>, 16, 3>>(2); }
   SUBCASE("16 channels, 3 x 3") { check_layer<Conv2d<Shape<16, 23, 23>, 32, 3>>(3); }
   SUBCASE("odd channels, small planes, blocks of 5") { check_layer<Conv2d<Shape<3, 9, 9>, 10, 2>>(4); }
-  SUBCASE("a plane narrower than a vector") { check_layer<Conv2d<Shape<6, 5, 4>, 6, 2>>(5); }
+  SUBCASE("a plane narrower than a vector: vectors span several rows") {
+    using Conv = Conv2d<Shape<6, 9, 4>, 6, 2>;
+    static_assert(lmp::nn::Bf16Conv2d<Conv>::safe_end >= 16);  // the vector kernel runs
+    check_layer<Conv>(5);
+  }
 }
 
-TEST_CASE("bf16 network: features close to float, the vector trunk equal to the scalar one") {
-  using Net = lmp::nn::RoverNet<float>;
+namespace {
+// forward_pooled() against forward_scalar(), the float max-pool and the ReLU, into an output
+// filled with NaN so that a value it fails to write shows.
+template <class Conv>
+void check_pooled(std::uint64_t seed) {
+  using B = lmp::nn::Bf16Conv2d<Conv>;
+  using Pool = lmp::nn::MaxPool2d<typename Conv::Out, 2, 2>;
+  static_assert(B::can_pool);
+  lmp::Rng rng(seed);
+  std::vector<float> params(Conv::parameter_count), in(Conv::In::size), conv(Conv::Out::size), pooled(Pool::Out::size),
+      expected(Pool::Out::size), fused(Pool::Out::size, std::numeric_limits<float>::quiet_NaN());
+  for (auto& p : params) p = float(lmp::uniform(rng, -0.5, 0.5));
+  for (auto& v : in) v = float(lmp::uniform(rng, -0.5, 1));
+  std::vector<std::uint32_t> packed(B::packed_size), pairs(B::pairs_size);
+  B::pack(params.data(), packed.data());
+  const float* bias = params.data() + Conv::weight_count;
+  B::forward_scalar(packed.data(), bias, in.data(), conv.data(), pairs.data());
+  Pool::forward(static_cast<const float*>(nullptr), conv.data(), pooled.data(), static_cast<float*>(nullptr), {});
+  lmp::nn::Relu<typename Pool::Out>::forward(static_cast<const float*>(nullptr), pooled.data(), expected.data(),
+                                               static_cast<float*>(nullptr), {});
+  B::forward_pooled(packed.data(), bias, in.data(), fused.data(), pairs.data());
+  int wrong = 0;
+  for (std::size_t i = 0; i < fused.size(); ++i) wrong += !(fused[i] == expected[i]);  // NaN counts as wrong
+  CHECK(wrong == 0);
+}
+}  // namespace
+
+TEST_CASE("bf16 convolution with its max-pool and ReLU fused: every pooled value, as unfused") {
+  if (!lmp::nn::cpu_has_avx512_bf16()) {
+    MESSAGE("this CPU lacks AVX-512 BF16: the fused kernel is not run");
+    return;
+  }
+  using lmp::nn::Conv2d;
+  using lmp::nn::Shape;
+#if LMP_X86_BF16
+  SUBCASE("RoverNet's conv1 (one channel, 3 x 3)") { check_pooled<Conv2d<Shape<1, 100, 100>, 16, 3>>(11); }
+  SUBCASE("DiffDriveNet's conv1 (one channel, 2 x 2: 79 outputs, odd)") { check_pooled<Conv2d<Shape<1, 80, 80>, 10, 2>>(12); }
+  SUBCASE("8 pooled columns exactly, odd channels") { check_pooled<Conv2d<Shape<3, 18, 18>, 6, 3>>(13); }
+  SUBCASE("pooled columns not a multiple of 8, odd rows") { check_pooled<Conv2d<Shape<16, 24, 23>, 8, 3>>(14); }
+#endif
+}
+
+namespace {
+// The bfloat16 network against the float one and against its own scalar reference, the fast
+// run into a workspace filled with NaN (so that an activation it fails to write shows).
+template <class Net>
+void check_network(std::uint64_t seed, float input_scale) {
   Net net;
-  lmp::Rng rng(7);
+  lmp::Rng rng(seed);
   for (auto& p : net.parameters()) p = float(lmp::uniform(rng, -0.1, 0.1));
   const lmp::nn::Bf16Net<Net> bf16(net);
-  Net::Workspace ws;
-  lmp::nn::Bf16Net<Net>::Workspace bws;
+  typename Net::Workspace ws;
+  typename lmp::nn::Bf16Net<Net>::Workspace scalar_ws, fast_ws;
+  for (auto& v : fast_ws.net.trunk.activations) v = std::numeric_limits<float>::quiet_NaN();
   std::vector<float> patch(Net::patch_values);
-  for (auto& v : patch) v = float(lmp::uniform(rng, -0.2, 0.2));
-  const Net::Features f = net.features(patch.data(), ws);
-  const Net::Features scalar = bf16.features_without_avx512(patch.data(), bws);
-  const Net::Features fast = bf16.features(patch.data(), bws);
+  for (auto& v : patch) v = float(lmp::uniform(rng, -1, 1)) * input_scale;
+  const typename Net::Features f = net.features(patch.data(), ws);
+  const typename Net::Features scalar = bf16.features_without_avx512(patch.data(), scalar_ws);
+  const typename Net::Features fast = bf16.features(patch.data(), fast_ws);
   CHECK((scalar - f).cwiseAbs().maxCoeff() <= 0.02 * f.cwiseAbs().maxCoeff());
   CHECK((scalar - f).cwiseAbs().maxCoeff() > 0);
+  REQUIRE(fast.allFinite());
   if (lmp::nn::Bf16Net<Net>::accelerated()) {
     CHECK((fast - scalar).cwiseAbs().maxCoeff() == 0);
   } else {
     CHECK((fast - f).cwiseAbs().maxCoeff() == 0);  // the float network
   }
-  const Net::Motion m(0.3f, -0.1f);
-  CHECK(bf16.evaluate(patch.data(), m, bws).success == doctest::Approx(double(net.evaluate(patch.data(), m, ws).success)).epsilon(0.02));
+  const typename Net::Motion m(0.3f, -0.1f);
+  CHECK(bf16.evaluate(patch.data(), m, fast_ws).success ==
+        doctest::Approx(double(net.evaluate(patch.data(), m, ws).success)).epsilon(0.02));
+}
+}  // namespace
+
+TEST_CASE("bf16 network: features close to float, the vector trunk equal to the scalar one") {
+  SUBCASE("RoverNet") { check_network<lmp::nn::RoverNet<float>>(7, 0.2f); }
+  SUBCASE("DiffDriveNet") { check_network<lmp::nn::DiffDriveNet<float>>(8, 0.1f); }
 }

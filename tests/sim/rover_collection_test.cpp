@@ -35,6 +35,7 @@ TEST_CASE("rover-se2 terrains: every split holds every family, at the same mean 
   }
   // Different seeds, different terrains; too few rounds split by terrain.
   CHECK(lmp::rover_se2_terrains(88, 2)[0].family.seed != terrains[0].family.seed);
+  CHECK_THROWS_WITH_AS(lmp::rover_se2_terrains(40, 1), doctest::Contains("multiple of 11"), lmp::Error);
   const auto few = lmp::rover_se2_terrains(12, 1);
   CHECK(std::count_if(few.begin(), few.end(), [](const auto& t) { return t.split == lmp::data::Split::evaluation; }) == 3);
 }

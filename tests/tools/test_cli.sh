@@ -146,6 +146,8 @@ expect_error "plan: tau NaN" "needs a finite number" plan_rover --tau nan
 expect_error "plan: zero time" "--time' must be positive" plan_rover --time 0
 expect_error "plan: unknown clock" "--clock must be wall or cpu, got 'moon'" plan_rover --clock moon
 expect_success "plan rover on a CPU-time budget" plan_rover --clock cpu --time 0.5 --out "$dir/cpu.json"
+expect_error "plan: a CPU clock without --time" "--clock cpu needs --time" "$lmp" plan --setup rover --map "$dir/map.png" \
+  --resolution 0.02 --weights "$dir/rover.safetensors" --start 0.8,0.8,0 --goal 2,2 --iterations 10 --clock cpu --out "$dir/cpu2.json"
 expect_error "plan: negative time" "--time' must be positive" plan_rover --time -1
 expect_error "plan: zero iterations" "--iterations must be in [1, " plan_rover --iterations 0
 expect_error "plan: zero resolution" "--resolution' must be positive" plan_rover --resolution 0
@@ -161,7 +163,7 @@ expect_error "plan: missing weights" "nowhere.safetensors: cannot open" plan_rov
 head -c 200 "$dir/rover.safetensors" >"$dir/truncated.safetensors"
 expect_error "plan: truncated weights" "truncated.safetensors" plan_rover --weights "$dir/truncated.safetensors"
 expect_error "plan: truncated map" "truncated.png: corrupt PNG" plan_rover --map "$dir/truncated.png"
-expect_error "weights: unknown setup" "--setup must be rover or diffdrive" "$lmp" weights --setup tank --out "$dir/w.safetensors"
+expect_error "weights: unknown setup" "--setup must be rover, rover-se2 or diffdrive" "$lmp" weights --setup tank --out "$dir/w.safetensors"
 cmp -s "$dir/plan.json" "$dir/keep.json" && ok || bad "a failed plan left the existing plan untouched"
 expect_error "plan: start in the rover's margin" "of the map's edge" plan_rover --start 0.3,2,0
 # --- lmp execute and lmp experiment paths -------------------------------------------------
@@ -374,6 +376,8 @@ assert (gap[~ok] > 0.0499).all(), gap[~ok]  # a failed motion ended short of its
 PY
   expect_success "train rover-se2" "$lmp" train --data "$dir/se2-data" --setup rover-se2 --epochs 1 --out "$dir/se2.safetensors"
   expect_success "eval rover-se2" "$lmp" eval --weights "$dir/se2.safetensors" --data "$dir/se2-data" --out "$dir/se2-eval.json"
+  expect_error "collect rover-se2: terrains not whole rounds" "use a multiple of 11" "$lmp" collect --setup rover-se2 \
+    --terrains 40 --motions 22 --out "$dir/se2-bad"
   expect_error "collect rover-se2: another dataset" "holds a different dataset" "$lmp" collect --setup rover-se2 \
     --terrains 11 --motions 22 --chunk 2 --seed 3 --out "$dir/se2-data"
 elif grep -q "built without MuJoCo" "$dir/err"; then
@@ -428,7 +432,7 @@ expect_success "eval the shipped rover model in bf16" "$lmp" eval --weights "$mo
 import json, sys
 r = json.load(open(sys.argv[1]))
 assert r["precision"] == "bf16" and r["motions"] == 7500
-assert r["largest_success_difference_from_fp32"] <= 0.01 and abs(r["auc"] - r["fp32_auc"]) <= 0.002, r
+assert 0 < r["largest_success_difference_from_fp32"] <= 0.01 and abs(r["auc"] - r["fp32_auc"]) <= 0.002, r
 PY
 expect_error "eval: unknown precision" "--precision must be fp32 or bf16, got 'int4'" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --precision int4 --out "$dir/r.json"
 expect_error "eval: unknown split" "--split must be" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --split test --out "$dir/r.json"

@@ -21,6 +21,7 @@ namespace lmp::nn {
 /// packed once, per block of output channels, unit by unit.
 template <class Conv>
 struct Bf16Conv2d {
+  static_assert(Conv::stride == 1, "Bf16Conv2d: the wide-row kernel needs stride 1");
   using In = typename Conv::In;
   static constexpr int channels = Conv::in_channels, K = Conv::kernel, W = In::width;
   static constexpr int plane = In::height * In::width;
@@ -82,6 +83,10 @@ struct Bf16Conv2d {
     }
   }
 
+  /// Whether forward_pooled() applies: the pooled rows hold at least 8 outputs.
+  static constexpr bool can_pool = W >= 16 && Conv::out_width / 2 >= 8;
+  static constexpr int pooled_height = Conv::out_height / 2, pooled_width = Conv::out_width / 2;
+
 #if LMP_X86_BF16
   /// The layer with AVX-512 BF16; call it only where cpu_has_avx512_bf16().
   LMP_BF16_TARGET static void forward(const std::uint32_t* packed, const float* bias, const float* in, float* out,
@@ -99,14 +104,10 @@ struct Bf16Conv2d {
     }
   }
 
-  /// Whether forward_pooled() applies: the pooled rows hold at least 8 outputs.
-  static constexpr bool can_pool = W >= 16 && Conv::out_width / 2 >= 8;
-  static constexpr int pooled_height = Conv::out_height / 2, pooled_width = Conv::out_width / 2;
-
   /// The layer, a 2 x 2 max-pool of stride 2 and a ReLU at once (the trunk's blocks): output
   /// rows 2i and 2i + 1 are computed together, 16 columns at a time, and only the pooled,
   /// rectified values stored (channels x pooled_height x pooled_width). Equal to forward()
-  /// followed by the pool and the ReLU, bit for bit.
+  /// followed by the pool and the ReLU for finite values (but zeros' signs: vmaxps gives +0).
   LMP_BF16_TARGET static void forward_pooled(const std::uint32_t* packed, const float* bias, const float* in,
                                              float* out, std::uint32_t* pairs)
     requires can_pool
@@ -199,9 +200,9 @@ struct Bf16Conv2d {
         for (int v = 0; v < V; ++v) acc[ob][v] = _mm512_dpbf16_ps(acc[ob][v], x[v], wv);
       }
     }
-    if constexpr (W >= 16) {
+    if constexpr (Conv::out_width >= 16) {
       for (int v = 0; v < V; ++v) store(acc, v, out, o0, p0 + 16 * v);
-    } else {  // a vector spans more than two rows
+    } else {  // a vector may span more than two rows
       float result[channel_block][16 * V];
       for (int ob = 0; ob < channel_block; ++ob) {
         for (int v = 0; v < V; ++v) _mm512_storeu_ps(result[ob] + 16 * v, acc[ob][v]);
@@ -239,7 +240,8 @@ struct Bf16Conv2d {
   }
 
   // Stores vector v of every channel's accumulators: 16 wide pixels from q, which lie in at most
-  // two rows (W >= 16). Masked stores keep the real outputs and skip the discarded columns.
+  // two rows. Masked stores keep the real outputs and skip the discarded columns; with
+  // out_width >= 16 every address formed lies within the output.
   template <int V>
   LMP_BF16_TARGET static void store(const __m512 (&acc)[channel_block][V], int v, float* out, int o0, int q) {
     constexpr int Wo = Conv::out_width, Ho = Conv::out_height;
@@ -249,8 +251,9 @@ struct Bf16Conv2d {
     const __mmask16 in_row = __mmask16((1u << kept) - 1), in_next = __mmask16(((1u << next) - 1) << first);
     for (int ob = 0; ob < channel_block; ++ob) {
       float* row = out + (std::size_t(o0 + ob) * Ho + std::size_t(y)) * Wo;
-      _mm512_mask_storeu_ps(row + x, in_row, acc[ob][v]);
-      if (in_next) _mm512_mask_storeu_ps(row + Wo - first, in_next, acc[ob][v]);  // lane k at column k - first
+      if (in_row) _mm512_mask_storeu_ps(row + x, in_row, acc[ob][v]);
+      // Lane k at column k - first of the next row, addressed from that row's start.
+      if (in_next) _mm512_mask_storeu_ps(row + Wo - first, in_next, acc[ob][v]);
     }
   }
 #endif

@@ -7,22 +7,31 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include <lmp/data/dataset.hpp>
+#include <lmp/error.hpp>
 #include <lmp/random.hpp>
 #include <lmp/robots/rover.hpp>
 #include <lmp/sim/rover.hpp>
 
 namespace lmp {
 
-/// The rover's terrains: 5 m x 5 m at 2 cm, the six families in turn, each as high as keeps the
-/// success rate of the chained motions near 70% (the paper's data: 76% successful).
+/// The rover's terrain families and their heights: the prior work's six first, each as high as
+/// keeps the success rate of chained motions near 70% (the paper's data: 76% successful), then
+/// the five beyond it, which the SE(2) rover's data adds.
+inline constexpr std::array<std::pair<TerrainFamily, double>, 11> rover_family_heights{
+    {{TerrainFamily::bumps, 0.5}, {TerrainFamily::holes, 0.18}, {TerrainFamily::slope_rocks, 0.3},
+     {TerrainFamily::steps, 0.25}, {TerrainFamily::rails, 0.18}, {TerrainFamily::bars, 0.3},
+     {TerrainFamily::hills, 1.0}, {TerrainFamily::walls, 0.4}, {TerrainFamily::ramps, 0.4},
+     {TerrainFamily::pits, 0.4}, {TerrainFamily::mixed, 0.5}}};
+
+/// The rover's terrains: 5 m x 5 m at 2 cm, the six families of the prior work in turn.
 inline std::vector<data::TerrainRef> rover_terrains(std::size_t count, std::uint64_t seed) {
-  static constexpr std::array<std::pair<TerrainFamily, double>, 6> heights{
-      {{TerrainFamily::bumps, 0.5}, {TerrainFamily::holes, 0.18}, {TerrainFamily::slope_rocks, 0.3},
-       {TerrainFamily::steps, 0.25}, {TerrainFamily::rails, 0.18}, {TerrainFamily::bars, 0.3}}};
+  const std::span heights(rover_family_heights.data(), 6);
   std::vector<data::TerrainRef> terrains;
   const auto splits = data::split_terrains(count);
   for (std::size_t t = 0; t < count; ++t) {
@@ -41,15 +50,16 @@ inline std::vector<data::TerrainRef> rover_terrains(std::size_t count, std::uint
 /// families in turn (the six above and hills, walls and curbs, ramps, pits, mixed). Terrains are
 /// split by round of the families, so that every split holds every family: with 8 rounds
 /// (88 terrains) 5 train, 1 validation and 2 evaluation. Fewer than 3 rounds split by terrain.
-/// Each round scales the families' heights (0.7 to 1.3), the same for every split's mean.
+/// Each round scales the families' heights (0.7 to 1.3), the same for every split's mean with
+/// 8 rounds. \throws lmp::Error for 33 terrains or more that are not whole rounds.
 inline std::vector<data::TerrainRef> rover_se2_terrains(std::size_t count, std::uint64_t seed) {
   static constexpr std::array<double, 8> round_scales{0.7, 1.0, 1.3, 0.85, 1.15, 1.0, 0.85, 1.15};
-  static constexpr std::array<std::pair<TerrainFamily, double>, 11> heights{
-      {{TerrainFamily::bumps, 0.5}, {TerrainFamily::holes, 0.18}, {TerrainFamily::slope_rocks, 0.3},
-       {TerrainFamily::steps, 0.25}, {TerrainFamily::rails, 0.18}, {TerrainFamily::bars, 0.3},
-       {TerrainFamily::hills, 1.0}, {TerrainFamily::walls, 0.4}, {TerrainFamily::ramps, 0.4},
-       {TerrainFamily::pits, 0.4}, {TerrainFamily::mixed, 0.5}}};
+  const auto& heights = rover_family_heights;
   const std::size_t families = heights.size(), rounds = (count + families - 1) / families;
+  if (rounds >= 3 && count % families != 0) {
+    throw Error("rover-se2: " + std::to_string(count) + " terrains are not whole rounds of its " + std::to_string(families) +
+                " families (every split holds every family): use a multiple of 11, e.g. 88");
+  }
   const auto splits = rounds >= 3 ? data::split_terrains(rounds) : data::split_terrains(count);
   std::vector<data::TerrainRef> terrains;
   for (std::size_t t = 0; t < count; ++t) {
@@ -85,8 +95,10 @@ struct RoverCollector {
       for (int k = 0; k < 4 && records.size() < n; ++k) {
         const double d = uniform(rng, 0.15, 0.5), a = uniform(rng, -M_PI, M_PI);
         const auto o = simulator.drive_to(start.position() + d * Eigen::Vector2d(std::cos(start.theta + a), std::sin(start.theta + a)));
-        records.push_back({std::uint32_t(m.chunk_terrain(c)), start.x, start.y, start.theta, {d * std::cos(a), d * std::sin(a)},
-                           o.success, o.success ? o.duration : 0.0, int(o.failure), o.end.x, o.end.y, o.end.theta});
+        records.push_back({.terrain = std::uint32_t(m.chunk_terrain(c)), .x = start.x, .y = start.y, .theta = start.theta,
+                           .motion = {d * std::cos(a), d * std::sin(a)}, .success = o.success,
+                           .regression = o.success ? o.duration : 0.0, .failure = int(o.failure),
+                           .end_x = o.end.x, .end_y = o.end.y, .end_theta = o.end.theta});
         if (!o.success) break;
         start = simulator.pose();
       }

@@ -129,8 +129,11 @@ inline int feature_count(double size, double per_square_metre) {
   return std::max(1, static_cast<int>(std::lround(per_square_metre * size * size)));
 }
 
-/// The families beyond the prior work, in metres before normalisation: features (walls, curbs,
-/// ramped plateaus, pits) on ground that undulates by 2 cm, or on hills for `mixed`.
+/// The families beyond the prior work: features (walls, curbs, ramped plateaus, pits) on ground
+/// that undulates by 2 cm, or on hills for `mixed`, drawn in metres for max_height = `high`.
+/// generate_terrain then rescales the map onto [0, max_height], so the sizes below hold where
+/// the features span about that range (walls, pits), and shrink where they span more: in
+/// `mixed`, about twice (curbs then 1.5-6 cm high, ramps 4-15 degrees).
 inline HeightArray built_terrain(TerrainFamily family, const TerrainParameters& p, Rng& rng, const SimplexNoise& n,
                                  const SimplexNoise& fine) {
   const int cells = p.cells;
@@ -148,12 +151,12 @@ inline HeightArray built_terrain(TerrainFamily family, const TerrainParameters& 
       add_block(raised, res, p.size, rng, uniform(rng, 1.0, 4.0), uniform(rng, 0.1, 0.3), high * uniform(rng, lo, hi));
     }
   };
-  const auto curbs = [&](int count) {  // 3-12 cm: the rover climbs up to about 6 cm
+  const auto curbs = [&](int count) {  // 3-12 cm before rescaling; the rover climbs up to about 6 cm
     for (int k = 0; k < count; ++k) {
       add_block(raised, res, p.size, rng, uniform(rng, 1.0, 5.0), uniform(rng, 0.15, 0.4), std::min(high, uniform(rng, 0.03, 0.12)));
     }
   };
-  const auto ramps = [&](int count, double lo, double hi) {  // ramps of 8-30 degrees
+  const auto ramps = [&](int count, double lo, double hi) {  // 8-30 degrees before rescaling
     for (int k = 0; k < count; ++k) {
       add_ramped_plateau(raised, res, p.size, rng, high * uniform(rng, lo, hi), uniform(rng, 0.14, 0.52));
     }
@@ -175,7 +178,8 @@ inline HeightArray built_terrain(TerrainFamily family, const TerrainParameters& 
     case TerrainFamily::pits:
       pits(feature_count(p.size, 0.4));
       break;
-    default:  // mixed
+    case TerrainFamily::mixed:
+    default:
       walls(feature_count(p.size, 0.06), 0.6, 1.0);
       curbs(feature_count(p.size, 0.12));
       ramps(feature_count(p.size, 0.06), 0.3, 0.6);
