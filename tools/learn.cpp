@@ -182,7 +182,7 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
                               {"regression_labelled", labelled},
                               {"regression_bin_width", regression_bin},
                               {"regression_bins", experiment::regression_json(binned_regression(predicted, truth, regression_bin))}};
-  report["precision"] = precision;
+  report["arithmetic"] = precision;  // ("precision" is the classifier's, at tau)
   if (reduced) {
     report["bf16_accelerated"] = Reduced::accelerated();
     report["fp32_auc"] = roc_auc(fp32_scores, labels);

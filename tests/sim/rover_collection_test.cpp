@@ -24,7 +24,8 @@ TEST_CASE("rover-se2 terrains: every split holds every family, at the same mean 
     ++count, height += t.family.max_height;
   }
   CHECK(seen.size() == 11 * 3);
-  for (const auto& [family, name] : lmp::terrain_family_names) {
+  for (const auto& entry : lmp::terrain_family_names) {
+    const lmp::TerrainFamily family = entry.first;  // clang 14 cannot capture structured bindings
     const auto at = [&](lmp::data::Split s) { return seen.at({family, s}); };
     CHECK(at(lmp::data::Split::train).first == 5);
     CHECK(at(lmp::data::Split::validation).first == 1);

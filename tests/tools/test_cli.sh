@@ -431,7 +431,7 @@ expect_success "eval the shipped rover model in bf16" "$lmp" eval --weights "$mo
 "$lmp_python" - "$dir/rover-bf16.json" <<'PY' && ok || bad "bf16: the rover model's estimates within 0.01 of float ($(cat "$dir/rover-bf16.json" | head -c 300))"
 import json, sys
 r = json.load(open(sys.argv[1]))
-assert r["precision"] == "bf16" and r["motions"] == 7500
+assert r["arithmetic"] == "bf16" and r["motions"] == 7500
 assert 0 < r["largest_success_difference_from_fp32"] <= 0.01 and abs(r["auc"] - r["fp32_auc"]) <= 0.002, r
 PY
 expect_error "eval: unknown precision" "--precision must be fp32 or bf16, got 'int4'" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --precision int4 --out "$dir/r.json"
