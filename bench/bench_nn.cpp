@@ -7,6 +7,8 @@
 // when LibTorch is found, the same architectures with the same weights in LibTorch.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+#include <string>
 #include <vector>
 
 #include <lmp/nn/architectures.hpp>
@@ -36,6 +38,10 @@ struct Fixture {
     }
   }
 };
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 void rates(benchmark::State& state, double evaluations_per_iteration, double flops_per_evaluation) {
   const double evaluations = double(state.iterations()) * evaluations_per_iteration;
@@ -106,6 +112,9 @@ void bench_head_batched(benchmark::State& state) {
   rates(state, 64, double(Net::head_flops) - shared + shared / 64);
 }
 
+// The peaks measured by this run (GFLOP/s), for the layers' fractions of them.
+double fp32_peak = 0, bf16_peak = 0;
+
 // The FP32 FMA peak of one core: 12 independent chains of vector FMAs, as wide as the
 // compiler's target allows (-march=native).
 void bench_fma_peak(benchmark::State& state) {
@@ -116,6 +125,7 @@ void bench_fma_peak(benchmark::State& state) {
   for (int i = 0; i < 16; ++i) a[i] = 0.999f, b[i] = 0.001f;
   for (int c = 0; c < chains; ++c) acc[c] = a * float(c);
   constexpr int inner = 1000;
+  const auto start = std::chrono::steady_clock::now();
   for (auto _ : state) {
     for (int i = 0; i < inner; ++i) {
       for (int c = 0; c < chains; ++c) acc[c] = acc[c] * a + b;
@@ -124,6 +134,7 @@ void bench_fma_peak(benchmark::State& state) {
   }
   state.counters["GFLOP_per_s"] =
       benchmark::Counter(double(state.iterations()) * inner * chains * 16 * 2 * 1e-9, benchmark::Counter::kIsRate);
+  fp32_peak = double(state.iterations()) * inner * chains * 16 * 2 * 1e-9 / seconds_since(start);
 }
 
 #if LMP_X86_BF16
@@ -134,6 +145,7 @@ LMP_BF16_TARGET void bf16_peak_loop(benchmark::State& state) {
   for (int c = 0; c < chains; ++c) acc[c] = _mm512_set1_ps(float(c));
   const __m512bh a = _mm512_cvtne2ps_pbh(_mm512_set1_ps(0.999f), _mm512_set1_ps(0.001f));
   constexpr int inner = 1000;
+  const auto start = std::chrono::steady_clock::now();
   for (auto _ : state) {
     for (int i = 0; i < inner; ++i) {
       for (int c = 0; c < chains; ++c) acc[c] = _mm512_dpbf16_ps(acc[c], a, a);
@@ -142,6 +154,7 @@ LMP_BF16_TARGET void bf16_peak_loop(benchmark::State& state) {
   }
   state.counters["GFLOP_per_s"] =
       benchmark::Counter(double(state.iterations()) * inner * chains * 32 * 2 * 1e-9, benchmark::Counter::kIsRate);
+  bf16_peak = double(state.iterations()) * inner * chains * 32 * 2 * 1e-9 / seconds_since(start);
 }
 #endif
 
@@ -271,11 +284,93 @@ void bench_layer(benchmark::State& state) {
       benchmark::Counter(double(state.iterations()) * double(L::flops) * 1e-9, benchmark::Counter::kIsRate);
 }
 
+// Where one full trunk pass spends its time: each layer's share and its rate as a fraction of
+// the peak of its own arithmetic (measured earlier in this run: bench_fma_peak, bench_bf16_peak).
+// bf16 runs the layers as nn::Bf16Net does: each convolution with its pool and ReLU where they
+// fuse (the share then covers all three), the rest in float.
+template <class Net, bool bf16>
+void bench_trunk_layers(benchmark::State& state) {
+  using Trunk = typename Net::Trunk;
+  constexpr std::size_t count = Trunk::layer_count;
+  if (bf16 && !lmp::nn::cpu_has_avx512_bf16()) return state.SkipWithError("this CPU lacks AVX-512 BF16");
+  Fixture<Net> f;
+  const float* params = f.net.parameters().data();
+  auto& t = f.ws.trunk;
+  std::vector<std::vector<std::uint32_t>> packed(count);
+  std::vector<std::uint32_t> pairs;
+  std::array<double, count> seconds{};
+  std::array<bool, count> skipped{};
+  const auto layer = [&]<std::size_t I>(std::integral_constant<std::size_t, I>) {
+    using L = typename Trunk::template LayerAt<I>;
+    const float* in = I == 0 ? f.patches[0].data() : t.activations.data() + Trunk::activation_offsets[I == 0 ? 0 : I - 1];
+    float* out = t.activations.data() + Trunk::activation_offsets[I];
+    const float* p = params + Trunk::parameter_offsets[I];
+    if (skipped[I]) return;
+    const auto start = std::chrono::steady_clock::now();
+#if LMP_X86_BF16
+    if constexpr (bf16 && lmp::nn::detail::is_direct_conv<L>::value) {
+      using B = lmp::nn::Bf16Conv2d<L>;
+      if (packed[I].empty()) packed[I].resize(B::packed_size), B::pack(p, packed[I].data());
+      if (pairs.size() < B::pairs_size) pairs.resize(B::pairs_size);
+      if constexpr (B::can_pool && I + 2 < count) {  // the trunk's blocks: conv, pool, ReLU
+        B::forward_pooled(packed[I].data(), p + L::weight_count, in, t.activations.data() + Trunk::activation_offsets[I + 2],
+                          pairs.data());
+        skipped[I + 1] = skipped[I + 2] = true;
+      } else {
+        B::forward(packed[I].data(), p + L::weight_count, in, out, pairs.data());
+      }
+      seconds[I] += seconds_since(start);
+      return;
+    }
+#endif
+    L::template forward<float>(p, in, out, t.scratch.data() + Trunk::scratch_offsets[I], {});
+    seconds[I] += seconds_since(start);
+  };
+  const auto pass = [&] {
+    [&]<std::size_t... I>(std::index_sequence<I...>) { (layer(std::integral_constant<std::size_t, I>{}), ...); }(
+        std::make_index_sequence<count>());
+  };
+  pass();  // packs the weights and finds the fused layers
+  seconds.fill(0);
+  for (auto _ : state) {
+    pass();
+    benchmark::ClobberMemory();
+  }
+  double total = 0;
+  for (const double s : seconds) total += s;
+  std::size_t conv = 0;
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    (([&] {
+       using L = typename Trunk::template LayerAt<I>;
+       if constexpr (L::parameter_count > 0) {  // the layers with weights, by the trunk's names
+         const std::string name(Net::Arch::trunk_names[conv++]);
+         const bool reduced = bf16 && lmp::nn::detail::is_direct_conv<L>::value;
+         state.counters[name + "_share"] = seconds[I] / total;
+         const double peak = reduced ? bf16_peak : fp32_peak;
+         const double rate = double(L::flops) * double(state.iterations()) * 1e-9 / seconds[I];
+         if (peak > 0) state.counters[name + "_of_peak"] = rate / peak;
+       }
+     }()),
+     ...);
+  }(std::make_index_sequence<count>());
+  state.counters["other_share"] = [&] {
+    double weighted = 0;
+    [&]<std::size_t... I>(std::index_sequence<I...>) {
+      ((weighted += Trunk::template LayerAt<I>::parameter_count > 0 ? seconds[I] : 0), ...);
+    }(std::make_index_sequence<count>());
+    return (total - weighted) / total;
+  }();
+}
+
 using RoverArch = lmp::nn::RoverNetArch;
 BENCHMARK_TEMPLATE(bench_layer, RoverArch::B1::Conv);
 BENCHMARK_TEMPLATE(bench_layer, RoverArch::B1::Pool);
 BENCHMARK_TEMPLATE(bench_layer, RoverArch::B2::Conv);
 BENCHMARK_TEMPLATE(bench_layer, RoverArch::B3::Conv);
 BENCHMARK_TEMPLATE(bench_layer, RoverArch::B4::Conv);
+BENCHMARK_TEMPLATE(bench_trunk_layers, Rover, false);
+BENCHMARK_TEMPLATE(bench_trunk_layers, Rover, true);
+BENCHMARK_TEMPLATE(bench_trunk_layers, DiffDrive, false);
+BENCHMARK_TEMPLATE(bench_trunk_layers, DiffDrive, true);
 
 }  // namespace
