@@ -38,13 +38,10 @@ struct Tally {
 void print_summary(const data::Dataset& d) {
   std::array<Tally, 3> splits{};
   std::map<std::string, Tally> families;
-  const auto family = [&](const data::TerrainRef& t) {
-    return t.generator == "family" ? std::string(to_string(t.family.family)) : t.generator;
-  };
-  for (const auto& t : d.manifest.terrains) ++splits[std::size_t(t.split)].terrains, ++families[family(t)].terrains;
+  for (const auto& t : d.manifest.terrains) ++splits[std::size_t(t.split)].terrains, ++families[t.kind()].terrains;
   for (const auto& r : d.motions) {
     const auto& t = d.manifest.terrains[r.terrain];
-    for (Tally* tally : {&splits[std::size_t(t.split)], &families[family(t)]}) ++tally->motions, tally->successes += r.success;
+    for (Tally* tally : {&splits[std::size_t(t.split)], &families[t.kind()]}) ++tally->motions, tally->successes += r.success;
   }
   for (std::size_t s = 0; s < 3; ++s) splits[s].print(data::split_names[s]);
   if (families.size() > 1) {

@@ -3,6 +3,7 @@
 
 // lmp train and lmp eval: a setup's network from a dataset, and its figures on a split.
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -182,6 +183,22 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
                               {"regression_labelled", labelled},
                               {"regression_bin_width", regression_bin},
                               {"regression_bins", experiment::regression_json(binned_regression(predicted, truth, regression_bin))}};
+  // Per terrain family, where the split holds several: how the network does on each kind of ground.
+  std::map<std::string, std::pair<std::vector<double>, std::vector<bool>>> by_family;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    auto& [family_scores, family_labels] = by_family[d.manifest.terrains[d.motions[ids[k] % d.motions.size()].terrain].kind()];
+    family_scores.push_back(scores[k]), family_labels.push_back(labels[k]);
+  }
+  if (by_family.size() > 1) {
+    for (const auto& [family, sl] : by_family) {
+      const auto& [family_scores, family_labels] = sl;
+      const auto successes = std::size_t(std::count(family_labels.begin(), family_labels.end(), true));
+      const bool both = successes > 0 && successes < family_labels.size();  // AUC needs both outcomes
+      report["families"][family] = {{"motions", family_labels.size()},
+                                    {"success_rate", double(successes) / double(family_labels.size())},
+                                    {"auc", both ? nlohmann::json(roc_auc(family_scores, family_labels)) : nlohmann::json(nullptr)}};
+    }
+  }
   report["arithmetic"] = precision;  // ("precision" is the classifier's, at tau)
   if (reduced) {
     report["bf16_accelerated"] = Reduced::accelerated();
@@ -207,6 +224,13 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
   if (reduced) {
     std::cout << "bf16: float AUC " << fixed(double(report["fp32_auc"])) << ", success probabilities within "
               << fixed(largest_difference, 5) << " of float\n";
+  }
+  if (report.contains("families")) {
+    for (const auto& [family, f] : report["families"].items()) {
+      std::cout << "  " << family << ": " << f["motions"] << " motions, "
+                << fixed(100 * double(f["success_rate"]), 1) << "% successful, AUC "
+                << (f["auc"].is_null() ? std::string("-") : fixed(double(f["auc"]))) << "\n";
+    }
   }
   std::cout << "wrote " << c.text("out") << "\n";
   return 0;

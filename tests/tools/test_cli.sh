@@ -433,6 +433,9 @@ import json, sys
 r = json.load(open(sys.argv[1]))
 assert r["arithmetic"] == "bf16" and r["motions"] == 7500
 assert 0 < r["largest_success_difference_from_fp32"] <= 0.01 and abs(r["auc"] - r["fp32_auc"]) <= 0.002, r
+# and per terrain family of the evaluation split
+assert set(r["families"]) == {"bars", "rails", "steps"} and sum(f["motions"] for f in r["families"].values()) == 7500
+assert all(0.5 < f["auc"] <= 1 for f in r["families"].values()), r["families"]
 PY
 expect_error "eval: unknown precision" "--precision must be fp32 or bf16, got 'int4'" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --precision int4 --out "$dir/r.json"
 expect_error "eval: unknown split" "--split must be" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --split test --out "$dir/r.json"

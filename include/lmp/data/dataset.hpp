@@ -40,6 +40,8 @@ struct TerrainRef {
   [[nodiscard]] Heightmap make() const {
     return generator == "obstacles" ? random_obstacle_map(obstacles) : generate_terrain(family);
   }
+  /// What kind of ground it is: the terrain family's name, or "obstacles".
+  [[nodiscard]] std::string kind() const { return generator == "family" ? std::string(to_string(family.family)) : generator; }
 };
 
 /// One labelled local motion from the pose (x, y, theta) on a terrain. What `motion` holds and
