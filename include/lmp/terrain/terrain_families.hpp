@@ -126,7 +126,7 @@ inline HeightArray bars(int cells, double resolution, double size, Rng& rng, con
 
 /// How many of a feature a map of this size holds, at `per_square_metre` (at least one).
 inline int feature_count(double size, double per_square_metre) {
-  return std::max(1, static_cast<int>(std::lround(per_square_metre * size * size)));
+  return std::max(1, static_cast<int>(std::lround(std::min(per_square_metre * size * size, 1e6))));
 }
 
 /// The families beyond the prior work: features (walls, curbs, ramped plateaus, pits) on ground

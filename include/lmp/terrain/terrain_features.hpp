@@ -21,7 +21,8 @@ void for_each_cell_in_rectangle(HeightArray& h, double resolution, double cx, do
                                 double half_v, F&& f) {
   const double ca = std::cos(angle), sa = std::sin(angle);
   const double reach = std::hypot(half_u, half_v);
-  const auto index = [&](double x) { return static_cast<int>(std::floor(x / resolution)); };
+  // Clamped before the cast, so that absurd sizes (a 1e9 m ramp) cannot overflow an int.
+  const auto index = [&](double x) { return static_cast<int>(std::clamp(std::floor(x / resolution), -1.0, 1e9)); };
   const int c0 = std::max(0, index(cx - reach)), c1 = std::min(static_cast<int>(h.cols()) - 1, index(cx + reach));
   const int r0 = std::max(0, index(cy - reach)), r1 = std::min(static_cast<int>(h.rows()) - 1, index(cy + reach));
   for (int r = r0; r <= r1; ++r) {
