@@ -62,6 +62,7 @@ int finish(const Command& c, const Heightmap& map, const Query& q, const PlanT& 
   j["start"] = {q.start.x, q.start.y, q.start.theta};
   j["goal"] = {{"position", {q.goal.x, q.goal.y}}, {"tolerance", q.tolerance}};
   if (q.goal_heading) j["goal"]["heading"] = q.goal.theta;
+  j.update(budget_json(q.budget));
   write_json(c.text("out"), j);
   const auto& s = plan.stats;
   std::cout << s.iterations << " iterations in " << s.seconds << " s: " << s.tree_size << " nodes, " << s.features_calls

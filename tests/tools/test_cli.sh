@@ -145,7 +145,19 @@ expect_error "plan: tau 1" "--tau must lie in (0, 1)" plan_rover --tau 1
 expect_error "plan: tau NaN" "needs a finite number" plan_rover --tau nan
 expect_error "plan: zero time" "--time' must be positive" plan_rover --time 0
 expect_error "plan: unknown clock" "--clock must be wall or cpu, got 'moon'" plan_rover --clock moon
-expect_success "plan rover on a CPU-time budget" plan_rover --clock cpu --time 0.5 --out "$dir/cpu.json"
+# The CPU-time budget, not the iteration cap, must stop this search; whether 0.3 CPU-s finds a
+# path depends on the build's speed (sanitizers), so "no path" (exit 3) is a valid outcome here.
+plan_rover --clock cpu --time 0.3 --iterations 100000000 --out "$dir/cpu.json" >"$dir/out" 2>"$dir/err"
+code=$?
+if [[ $code -eq 0 || $code -eq 3 ]]; then ok; else bad "plan rover on a CPU-time budget: exit $code ($(cat "$dir/err"))"; fi
+"$lmp_python" - "$dir/cpu.json" "$dir/out" <<'PY' && ok || bad "the CPU-time budget stopped the search and the plan file records it"
+import json, re, sys
+plan = json.load(open(sys.argv[1]))
+assert plan["planning_clock"] == "cpu" and plan["planning_seconds"] == 0.3, plan
+assert plan["planning_iterations"] == 100000000, plan
+iterations = int(re.match(r"(\d+) iterations in", open(sys.argv[2]).read()).group(1))
+assert 0 < iterations < 100000000, iterations
+PY
 expect_error "plan: a CPU clock without --time" "--clock cpu needs --time" "$lmp" plan --setup rover --map "$dir/map.png" \
   --resolution 0.02 --weights "$dir/rover.safetensors" --start 0.8,0.8,0 --goal 2,2 --iterations 10 --clock cpu --out "$dir/cpu2.json"
 expect_error "plan: negative time" "--time' must be positive" plan_rover --time -1
