@@ -6,8 +6,10 @@
 #include <doctest/doctest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include <lmp/random.hpp>
 #include <lmp/terrain/patch.hpp>
@@ -81,6 +83,43 @@ TEST_CASE("patch: equals an independent brute-force formula, also across the map
       }
     }
   }
+}
+
+namespace {
+
+// The fastest kernel against the scalar reference, on poses whose patches lie inside the map
+// (the vector path) and across its border (the clamped scalar path), on random cell heights of
+// up to 1 m at 2 cm, the steepest a map can be, so that a wrong cell or weight shows.
+template <int Size>
+void check_fastest_against_scalar(const lmp::Heightmap& map, lmp::Rng& rng) {
+  const Eigen::Vector2d lo = map.origin(), hi = map.origin() + map.extent();
+  for (int trial = 0; trial < 60; ++trial) {
+    const Eigen::Vector2d centre(lmp::uniform(rng, lo.x() - 0.3, hi.x() + 0.3), lmp::uniform(rng, lo.y() - 0.3, hi.y() + 0.3));
+    const double heading = lmp::uniform(rng, -4, 4), res = lmp::uniform(rng, 0.005, 0.04);
+    const lmp::PatchGeometry geometry{.resolution = res, .subtract_centre_height = trial % 2 == 0};
+    CAPTURE(Size);
+    CAPTURE(trial);
+    const auto fast = lmp::extract_patch<Size>(map, centre, heading, geometry);
+    const auto scalar = lmp::extract_patch<Size>(map, centre, heading, geometry, lmp::PatchKernel::scalar);
+    CHECK((fast - scalar).cwiseAbs().maxCoeff() <= 1e-6f);
+    const auto oracle = lmp::test::oracle_patch(map, centre, heading, Size, res, geometry.subtract_centre_height);
+    double worst = 0;
+    for (int k = 0; k < Size * Size; ++k) worst = std::max(worst, std::abs(double(fast.data()[k]) - oracle[std::size_t(k)]));
+    CHECK(worst <= 1e-5);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("patch: the fastest kernel (AVX-512 where the CPU has it) equals the scalar reference") {
+  const std::string kernel = lmp::detail::cpu_has_avx512() ? "used" : "not available, both kernels are scalar";
+  MESSAGE("AVX-512 patch rows: " << kernel);
+  const lmp::Heightmap map(random_array(250, 190, 7), 0.02, {-1.0, 2.0});
+  lmp::Rng rng(11);
+  check_fastest_against_scalar<100>(map, rng);
+  check_fastest_against_scalar<80>(map, rng);
+  check_fastest_against_scalar<13>(map, rng);  // one vector of 8 and a scalar tail of 5
+  check_fastest_against_scalar<5>(map, rng);   // a tail only
 }
 
 TEST_CASE("patch: a landmark appears ahead, left, right or behind as the robot turns") {

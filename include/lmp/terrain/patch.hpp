@@ -5,10 +5,10 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <string>
-#include <utility>
 
 #include <lmp/error.hpp>
 #include <lmp/terrain/heightmap.hpp>
+#include <lmp/terrain/patch_row_avx512.hpp>
 
 namespace lmp {
 
@@ -23,6 +23,10 @@ struct PatchGeometry {
   bool subtract_centre_height = false;
 };
 
+/// Which code samples a patch's interior: the fastest this CPU runs (AVX-512 where it has it)
+/// or the scalar reference, which the tests compare it with. Both give the same heights.
+enum class PatchKernel { fastest, scalar };
+
 /// Fills `out` with the robot-centred patch for the pose (position, heading).
 ///
 /// Pixel (i, j) is the map's bilinear, border-clamped height at
@@ -34,7 +38,7 @@ struct PatchGeometry {
 /// \throws lmp::Error for a non-positive resolution or a non-finite pose.
 template <int Size>
 void extract_patch(const Heightmap& map, const Eigen::Vector2d& position, double heading,
-                   const PatchGeometry& geometry, Patch<Size>& out) {
+                   const PatchGeometry& geometry, Patch<Size>& out, PatchKernel kernel = PatchKernel::fastest) {
   static_assert(Size >= 1, "a patch has at least one pixel");
   if (!std::isfinite(geometry.resolution) || !(geometry.resolution > 0)) {
     throw Error("patch: resolution must be finite and positive, got " +
@@ -51,23 +55,31 @@ void extract_patch(const Heightmap& map, const Eigen::Vector2d& position, double
   const double v0 = (position.y() - map.origin().y()) / map.resolution() - 0.5;
   constexpr int half = Size / 2;
   const float centre = geometry.subtract_centre_height ? map.sample_grid(u0, v0) : 0.0f;
-  const auto pixel = [&](int i, int j) {  // grid coordinates of pixel (i, j)
-    const double ahead = half - 1 - i, right = j - half;
-    return std::pair(u0 + ahead * fu + right * nu, v0 + ahead * fv + right * nv);
+  const auto row = [&](int i) {  // row i: pixel j lies (j - half) steps along n from its start
+    const double ahead = half - 1 - i;
+    return detail::PatchRow{u0 + ahead * fu, v0 + ahead * fv, nu, nv};
   };
   // The pixels are an affine image of a square: if its corners need no clamping, none does.
   bool interior = true;
   for (const int i : {0, Size - 1}) {
-    for (const int j : {0, Size - 1}) {
-      const auto [u, v] = pixel(i, j);
-      interior = interior && map.grid_interior(u, v);
+    for (const double step : {double(-half), double(Size - 1 - half)}) {
+      const detail::PatchRow r = row(i);
+      interior = interior && map.grid_interior(r.u + step * r.du, r.v + step * r.dv);
     }
   }
+#if LMP_X86_PATCH_AVX512
+  if (interior && kernel == PatchKernel::fastest && detail::cpu_has_avx512() &&
+      map.rows() * map.cols() < (Eigen::Index(1) << 31)) {
+    for (int i = 0; i < Size; ++i) detail::sample_row_interior_avx512(map, row(i), -half, Size, centre, out.data() + i * Size);
+    return;
+  }
+#endif
   const auto fill = [&](auto sample) {
     for (int i = 0; i < Size; ++i) {
+      const detail::PatchRow r = row(i);
       for (int j = 0; j < Size; ++j) {
-        const auto [u, v] = pixel(i, j);
-        out(i, j) = sample(u, v) - centre;
+        const double step = j - half;
+        out(i, j) = sample(r.u + step * r.du, r.v + step * r.dv) - centre;
       }
     }
   };
@@ -81,9 +93,10 @@ void extract_patch(const Heightmap& map, const Eigen::Vector2d& position, double
 /// The robot-centred patch for the pose; see the overload that fills a patch in place.
 template <int Size>
 [[nodiscard]] Patch<Size> extract_patch(const Heightmap& map, const Eigen::Vector2d& position,
-                                        double heading, const PatchGeometry& geometry) {
+                                        double heading, const PatchGeometry& geometry,
+                                        PatchKernel kernel = PatchKernel::fastest) {
   Patch<Size> out;
-  extract_patch<Size>(map, position, heading, geometry, out);
+  extract_patch<Size>(map, position, heading, geometry, out, kernel);
   return out;
 }
 
