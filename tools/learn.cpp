@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -65,7 +66,9 @@ int train_with(const Command& c, const data::Dataset& d) {
       c.fail("--regression-weight must be finite and not negative, got " + c.text("regression-weight"));
     }
   }
+  o.checkpoint = c.text("out") + ".checkpoint";
   auto net = std::make_unique<typename Setup::Net>();
+  if (std::filesystem::exists(o.checkpoint)) std::cout << "resuming from " << o.checkpoint.string() << "\n";
   std::cout << "training " << Setup::Net::Arch::name << " (" << Setup::Net::parameter_count << " parameters) on "
             << set.split(data::Split::train).size() << " motions, validating on " << set.split(data::Split::validation).size()
             << "\n";
@@ -101,6 +104,7 @@ int train_with(const Command& c, const data::Dataset& d) {
                                           {"threads", std::to_string(o.threads)},
                                           {"lmp_version", std::string(version_string)}};
   nn::save_weights(*net, c.text("out"), meta);
+  std::filesystem::remove(o.checkpoint);  // the model holds what it was for
   std::cout << "wrote " << c.text("out") << ": epoch " << best->epoch << " of " << reports.size()
             << ", validation AUC " << fixed(best->validation_auc) << "\n";
   return 0;
@@ -242,7 +246,9 @@ Command train_command() {
   Command c("train", "Trains a setup's network on a dataset (patches cut from its terrains on the fly,\n"
                      "split by terrain as the dataset says), with early stopping on the validation\n"
                      "loss; writes the best epoch's weights with metadata. Deterministic for a seed and\n"
-                     "thread count.");
+                     "thread count. After every epoch it saves its state to MODEL.safetensors.checkpoint:\n"
+                     "after an interruption, the same command resumes there and ends as the uninterrupted\n"
+                     "run would (the checkpoint is removed once the model is written).");
   c.required("data", "DIR", "dataset directory (lmp collect)")
       .option("setup", "rover|rover-se2|diffdrive", "must match the dataset (default: the dataset's)")
       .required("out", "MODEL.safetensors", "weights to write")

@@ -3,13 +3,19 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <limits>
 #include <memory>
+#include <string>
+#include <vector>
 
+#include <lmp/data/training_checkpoint.hpp>
 #include <lmp/data/training_set.hpp>
 #include <lmp/robots/diffdrive.hpp>
 #include <lmp/robots/rover.hpp>
 
 #include "fixtures/patch_oracle.hpp"
+#include "fixtures/temp_dir.hpp"
 
 TEST_CASE("training set: patches cut at the records' poses; a mirrored copy flips the patch and the target") {
   lmp::data::Dataset d;
@@ -84,13 +90,14 @@ TEST_CASE("training set: diffdrive patches are raw heights at 0.625 cm around th
   }
 }
 
-TEST_CASE("training set: fit() learns a rule from original and mirrored motions, deterministically") {
-  // A rule the rover's network can only learn through its motion input and which mirroring
-  // keeps: a motion succeeds when its target lies less than 0.3 m ahead.
+namespace {
+
+// A rule the rover's network can only learn through its motion input and which mirroring
+// keeps: a motion succeeds when its target lies less than 0.3 m ahead.
+lmp::data::Dataset rule_dataset(int motions) {
   lmp::data::Dataset d;
-  constexpr int motions = 240;
   d.manifest = lmp::data::Manifest::of<lmp::RoverSetup>();
-  d.manifest.motions = d.manifest.motions_per_chunk = motions;
+  d.manifest.motions = d.manifest.motions_per_chunk = std::size_t(motions);
   for (const auto split : {lmp::data::Split::train, lmp::data::Split::validation}) {
     lmp::data::TerrainRef ref{.generator = "family", .split = split};
     ref.family = {.family = lmp::TerrainFamily::steps, .size = 4, .cells = 200, .max_height = 0.2, .seed = 3 + std::uint64_t(split)};
@@ -104,6 +111,13 @@ TEST_CASE("training set: fit() learns a rule from original and mirrored motions,
                          {forward, left}, success, success ? 10 * forward : 0.0,
                          success ? 0 : 2});
   }
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("training set: fit() learns a rule from original and mirrored motions, deterministically") {
+  const lmp::data::Dataset d = rule_dataset(240);
   const lmp::data::TrainingSet<lmp::RoverSetup> set(d);
   const auto validation = set.split(lmp::data::Split::validation);
   std::vector<bool> labels;
@@ -136,4 +150,80 @@ TEST_CASE("training set: fit() learns a rule from original and mirrored motions,
   CHECK(auc > 0.9);
   CHECK(auc0 < 0.75);
   CHECK(loss < loss0);
+}
+
+TEST_CASE("training set: fit() stopped after an epoch and resumed from its checkpoint ends as the uninterrupted run") {
+  const lmp::data::Dataset d = rule_dataset(120);
+  const lmp::data::TrainingSet<lmp::RoverSetup> set(d);
+  const lmp::test::TempDir dir;
+  lmp::data::FitOptions options;
+  options.epochs = 3, options.batch = 16, options.threads = 2, options.learning_rate = 3e-3, options.patience = 5;
+  const auto run = [&](int epochs, const std::filesystem::path& checkpoint) {
+    auto net = std::make_unique<lmp::RoverSetup::Net>();
+    lmp::data::FitOptions o = options;
+    o.epochs = epochs, o.checkpoint = checkpoint;
+    const auto reports = lmp::data::fit<lmp::RoverSetup>(*net, set, o, {}, {});
+    return std::pair{std::move(net), reports};
+  };
+  const auto [whole, whole_reports] = run(3, {});
+  const std::filesystem::path checkpoint = dir / "model.checkpoint";
+  const auto [first, first_reports] = run(1, checkpoint);  // as if stopped after epoch 1
+  REQUIRE(std::filesystem::exists(checkpoint));
+  CHECK(lmp::data::read_checkpoint(checkpoint).reports.size() == 1);
+  const auto [resumed, resumed_reports] = run(3, checkpoint);
+  REQUIRE(resumed_reports.size() == 3);
+  for (std::size_t e = 0; e < 3; ++e) {
+    CHECK(resumed_reports[e].epoch == whole_reports[e].epoch);
+    CHECK(resumed_reports[e].train_loss == whole_reports[e].train_loss);
+    CHECK(resumed_reports[e].validation_loss == whole_reports[e].validation_loss);
+  }
+  CHECK(std::equal(whole->parameters().begin(), whole->parameters().end(), resumed->parameters().begin()));
+  // The resumed run did train: its weights are not those of epoch 1.
+  CHECK(!std::equal(first->parameters().begin(), first->parameters().end(), resumed->parameters().begin()));
+  // Other options refuse the checkpoint, naming the one that differs.
+  options.batch = 32;
+  CHECK_THROWS_WITH_AS(run(3, checkpoint), doctest::Contains("with batch 16, this one has 32"), lmp::Error);
+}
+
+TEST_CASE("training checkpoint: the bytes round-trip exactly; malformed ones raise lmp::Error") {
+  lmp::data::TrainingCheckpoint c;
+  c.reports = {{1, 0.7, 0.65, 0.81, 2.5}, {2, 0.1 + 0.2, 1.0 / 3.0, 0.9, 2.25}};
+  c.parameters = {1.5f, -2.0f, 3.0e-8f};
+  c.best = {1.0f, 0.0f, -0.0f};
+  c.since_best = 1;
+  c.optimiser = {{0.1, 1e-300, -2.0}, {1.0 / 7.0, 0.0, 5e-324}, 17};
+  c.options = {{"batch", "64"}, {"seed", "3"}};
+  for (const double best_loss : {1.0 / 3.0, std::numeric_limits<double>::infinity()}) {
+    c.best_loss = best_loss;
+    const std::string bytes = lmp::data::encode_checkpoint(c);
+    const auto back = lmp::data::parse_checkpoint({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()}, "c");
+    CHECK(back.best_loss == best_loss);
+    REQUIRE(back.reports.size() == 2);
+    CHECK(back.reports[1].train_loss == 0.1 + 0.2);
+    CHECK(back.reports[1].validation_loss == 1.0 / 3.0);
+    CHECK(back.parameters == c.parameters);
+    CHECK(back.best == c.best);
+    CHECK(back.optimiser.m == c.optimiser.m);
+    CHECK(back.optimiser.v == c.optimiser.v);
+    CHECK(back.optimiser.steps == 17);
+    CHECK(back.since_best == 1);
+    CHECK(back.options == c.options);
+  }
+  const auto parse = [](const std::string& bytes) {
+    return lmp::data::parse_checkpoint({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()}, "bad.checkpoint");
+  };
+  const std::string good = lmp::data::encode_checkpoint(c);
+  CHECK_THROWS_WITH_AS(parse(good.substr(0, good.size() - 3)), doctest::Contains("bad.checkpoint"), lmp::Error);
+  c.best.pop_back();
+  CHECK_THROWS_WITH_AS(parse(lmp::data::encode_checkpoint(c)), doctest::Contains("tensors of different lengths"), lmp::Error);
+  c.best.push_back(0.0f);
+  c.reports[1].epoch = 5;
+  CHECK_THROWS_WITH_AS(parse(lmp::data::encode_checkpoint(c)), doctest::Contains("not epochs 1, 2"), lmp::Error);
+  c.reports[1].epoch = 2;
+  c.since_best = 3;
+  CHECK_THROWS_WITH_AS(parse(lmp::data::encode_checkpoint(c)), doctest::Contains("out of range"), lmp::Error);
+  // A weight file is not a checkpoint.
+  const std::vector<float> values{1.0f};
+  const std::vector<lmp::nn::FloatTensor> tensors{{"w", {1}, values}};
+  CHECK_THROWS_WITH_AS(parse(lmp::nn::encode_safetensors(tensors, {})), doctest::Contains("no tensor 'parameters'"), lmp::Error);
 }

@@ -1,7 +1,7 @@
 # Fuzz harnesses for every reader. Each builds twice: as a libFuzzer target (clang, with
 # -DLMP_FUZZ=ON; scripts/fuzz runs them) and as a replay of its corpus folder, which CTest runs
 # in every build so that the seeds and every input that once crashed stay regression tests.
-foreach(name npy png safetensors plan dataset geometric pair)
+foreach(name npy png safetensors plan dataset geometric pair checkpoint)
   add_executable(lmp_fuzz_replay_${name} fuzz_${name}.cpp replay_main.cpp)
   target_link_libraries(lmp_fuzz_replay_${name} PRIVATE lmp::lmp lmp_warnings)
   target_compile_definitions(lmp_fuzz_replay_${name} PRIVATE LMP_FUZZING)  # replay what the fuzzer saw

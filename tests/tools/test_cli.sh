@@ -412,6 +412,21 @@ assert len(losses) == 2 and losses[1] < losses[0], losses
 PY
 expect_success "train again" train --out "$dir/m2.safetensors"
 cmp -s "$dir/m1.safetensors" "$dir/m2.safetensors" && ok || bad "train: the same seed gives the same weights"
+# Killed (-9) once its first epoch's checkpoint exists, the same command resumes there and
+# writes what the uninterrupted run writes; a run with other options refuses the checkpoint.
+rm -f "$dir"/m4.safetensors*
+train --epochs 4 --patience 9 --out "$dir/m4.safetensors" >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1200); do [[ -f "$dir/m4.safetensors.checkpoint" ]] && break; sleep 0.05; done
+kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
+[[ -f "$dir/m4.safetensors.checkpoint" && ! -f "$dir/m4.safetensors" ]] && ok || bad "train: interrupted after a checkpoint, before the model"
+expect_error "train: a checkpoint of other options" "was written by a run with batch 32, this one has 16" \
+  train --epochs 4 --patience 9 --batch 16 --out "$dir/m4.safetensors"
+expect_success "train, resumed" train --epochs 4 --patience 9 --out "$dir/m4.safetensors"
+grep -q "^resuming from $dir/m4.safetensors.checkpoint" "$dir/out" && ok || bad "train says it resumes ($(cat "$dir/out"))"
+expect_success "train, uninterrupted" train --epochs 4 --patience 9 --out "$dir/m5.safetensors"
+cmp -s "$dir/m4.safetensors" "$dir/m5.safetensors" && ok || bad "train: resumed after kill -9, the uninterrupted run's weights"
+[[ ! -e "$dir/m4.safetensors.checkpoint" ]] && ok || bad "train removes its checkpoint once the model is written"
 expect_success "eval" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --out "$dir/report.json" --pictures "$dir/pics"
 [[ -s "$dir/pics/roc.png" && -s "$dir/pics/calibration.png" && -s "$dir/pics/regression.png" ]] && ok || bad "eval draws its pictures"
 "$lmp_python" - "$dir/report.json" <<'PY' && ok || bad "the eval report holds AUC, calibration, precision and recall"

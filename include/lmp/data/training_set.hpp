@@ -6,12 +6,17 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <filesystem>
 #include <functional>
+#include <map>
 #include <numeric>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <lmp/data/dataset.hpp>
+#include <lmp/data/training_checkpoint.hpp>
 #include <lmp/eval/metrics.hpp>
 #include <lmp/model/setup.hpp>
 #include <lmp/nn/initialise.hpp>
@@ -119,15 +124,9 @@ struct FitOptions {
   int patience = 4;  ///< epochs without a better validation loss before stopping early
   std::optional<double> regression_weight{};  ///< of the squared error in the loss; default: the setup's
   std::optional<bool> mirror{};  ///< add the mirrored training motions; default: if the setup is mirror-symmetric
-};
-
-/// What one epoch did.
-struct EpochReport {
-  int epoch = 0;
-  double train_loss = 0;
-  double validation_loss = 0;
-  double validation_auc = 0;
-  double seconds = 0;
+  /// Where to save a TrainingCheckpoint after every epoch (none if empty); if the file exists,
+  /// training resumes from it, and gives what the uninterrupted run would have given.
+  std::filesystem::path checkpoint{};
 };
 
 /// The network's loss (with the given weight of the regression) and success scores on records
@@ -170,7 +169,8 @@ void start_regression_at_mean(typename Setup::Net& net, const TrainingSet<Setup>
 /// epoch, and keeps the parameters of the epoch with the lowest validation loss (early stopping
 /// after `patience` epochs without improvement). Deterministic for a seed and thread count.
 /// The network's motion scale becomes the setup's `training_motion_scale`, if it has one.
-/// `on_batch(done, total)` and `on_epoch(report)` report progress.
+/// `on_batch(done, total)` and `on_epoch(report)` report progress (on_epoch once the epoch's
+/// checkpoint is written). \throws lmp::Error for bad options, or a checkpoint of other options.
 template <RobotSetup Setup>
 std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>& set, const FitOptions& o,
                              const std::function<void(std::size_t, std::size_t)>& on_batch,
@@ -204,15 +204,47 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
   nn::Trainer<typename Setup::Net> trainer(net, {.learning_rate = o.learning_rate}, o.threads, o.seed,
                                            regression_weight);
   Rng rng(o.seed ^ 0x5eed);
+  const auto shuffle = [&] {  // Fisher-Yates, in place: each epoch permutes the last one's order
+    for (std::size_t i = train.size(); i > 1; --i) std::swap(train[i - 1], train[uniform_index(rng, i)]);
+  };
   std::vector<float> patches;
   std::vector<nn::TrainingSample<typename Setup::Net>> batch;
-  std::vector<EpochReport> reports;
-  std::vector<float> best(net.parameters().begin(), net.parameters().end());
-  double best_loss = std::numeric_limits<double>::infinity();
-  int since_best = 0;
-  for (int epoch = 1; epoch <= o.epochs && since_best < o.patience; ++epoch) {
+  TrainingCheckpoint state;
+  state.best.assign(net.parameters().begin(), net.parameters().end());
+  // What a resumed run must share with the interrupted one to take the same steps.
+  const auto exact = [](double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%a", x);
+    return std::string(text);
+  };
+  const std::map<std::string, std::string> options{
+      {"network", std::string(Setup::Net::Arch::name)}, {"batch", std::to_string(o.batch)},
+      {"learning_rate", exact(o.learning_rate)},         {"seed", std::to_string(o.seed)},
+      {"threads", std::to_string(o.threads)},            {"regression_weight", exact(regression_weight)},
+      {"training_motions", std::to_string(train.size())}, {"validation_motions", std::to_string(validation.size())}};
+  if (!o.checkpoint.empty() && std::filesystem::exists(o.checkpoint)) {
+    TrainingCheckpoint saved = read_checkpoint(o.checkpoint);
+    for (const auto& [key, value] : options) {
+      const auto it = saved.options.find(key);
+      const std::string was = it == saved.options.end() ? "none" : it->second;
+      if (was != value) {
+        throw Error(o.checkpoint.string() + " was written by a run with " + key + " " + was + ", this one has " + value +
+                    ": resume with the same options and data, or delete it to start again");
+      }
+    }
+    if (saved.parameters.size() != Setup::Net::parameter_count) {
+      throw Error(o.checkpoint.string() + " holds " + std::to_string(saved.parameters.size()) + " parameters, " +
+                  std::string(Setup::Net::Arch::name) + " has " + std::to_string(Setup::Net::parameter_count));
+    }
+    std::copy(saved.parameters.begin(), saved.parameters.end(), net.parameters().begin());
+    trainer.restore(std::move(saved.optimiser));
+    for (std::size_t e = 0; e < saved.reports.size(); ++e) shuffle();  // the order the next epoch starts from
+    state = std::move(saved);
+  }
+  state.options = options;
+  for (int epoch = int(state.reports.size()) + 1; epoch <= o.epochs && state.since_best < o.patience; ++epoch) {
     const auto t0 = std::chrono::steady_clock::now();
-    for (std::size_t i = train.size(); i > 1; --i) std::swap(train[i - 1], train[uniform_index(rng, i)]);  // Fisher-Yates
+    shuffle();
     double loss = 0;
     for (std::size_t start = 0; start < train.size(); start += o.batch) {
       const auto ids = std::span<const std::size_t>(train).subspan(start, std::min(o.batch, train.size() - start));
@@ -225,18 +257,23 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
     for (const std::size_t i : validation) labels.push_back(set.dataset().motions[i].success);
     const EpochReport r{epoch, loss / double(train.size()), validation_loss, roc_auc(scores, labels),
                         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
-    reports.push_back(r);
-    if (on_epoch) on_epoch(r);
-    if (r.validation_loss < best_loss) {
-      best_loss = r.validation_loss;
-      std::copy(net.parameters().begin(), net.parameters().end(), best.begin());
-      since_best = 0;
+    state.reports.push_back(r);
+    if (r.validation_loss < state.best_loss) {
+      state.best_loss = r.validation_loss;
+      std::copy(net.parameters().begin(), net.parameters().end(), state.best.begin());
+      state.since_best = 0;
     } else {
-      ++since_best;
+      ++state.since_best;
     }
+    if (!o.checkpoint.empty()) {
+      state.parameters.assign(net.parameters().begin(), net.parameters().end());
+      state.optimiser = trainer.state();
+      write_checkpoint(o.checkpoint, state);
+    }
+    if (on_epoch) on_epoch(r);
   }
-  std::copy(best.begin(), best.end(), net.parameters().begin());
-  return reports;
+  std::copy(state.best.begin(), state.best.end(), net.parameters().begin());
+  return state.reports;
 }
 
 }  // namespace lmp::data

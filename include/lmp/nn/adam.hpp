@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstddef>
 #include <span>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <lmp/error.hpp>
@@ -42,6 +44,22 @@ class Adam {
   }
 
   [[nodiscard]] long steps() const noexcept { return t_; }
+
+  /// What a step depends on besides the gradient: the moment estimates and the step count
+  /// (saved in training checkpoints, so that a resumed run takes the same steps).
+  struct State {
+    std::vector<double> m, v;
+    long steps = 0;
+  };
+  [[nodiscard]] State state() const { return {m_, v_, t_}; }
+  /// \throws lmp::Error if the state is for another parameter count or has a negative count.
+  void restore(State s) {
+    if (s.m.size() != m_.size() || s.v.size() != v_.size() || s.steps < 0) {
+      throw Error("Adam: a saved state for " + std::to_string(s.m.size()) + " parameters and step " + std::to_string(s.steps) +
+                  " does not fit this optimiser of " + std::to_string(m_.size()));
+    }
+    m_ = std::move(s.m), v_ = std::move(s.v), t_ = s.steps;
+  }
 
  private:
   AdamParams params_;

@@ -13,6 +13,7 @@
 #include <map>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <lmp/detail/file.hpp>
@@ -34,6 +35,17 @@ struct SafeTensor {
       std::uint32_t bits = std::uint32_t(bytes[4 * i]) | std::uint32_t(bytes[4 * i + 1]) << 8 |
                            std::uint32_t(bytes[4 * i + 2]) << 16 | std::uint32_t(bytes[4 * i + 3]) << 24;
       v[i] = std::bit_cast<float>(bits);
+    }
+    return v;
+  }
+  /// The values as doubles. \throws lmp::Error unless the dtype is F64.
+  [[nodiscard]] std::vector<double> doubles(const std::string& name) const {
+    if (dtype != "F64") throw Error(name + ": dtype " + dtype + ", expected F64");
+    std::vector<double> v(bytes.size() / 8);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      std::uint64_t bits = 0;
+      for (std::size_t b = 0; b < 8; ++b) bits |= std::uint64_t(bytes[8 * i + b]) << (8 * b);
+      v[i] = std::bit_cast<double>(bits);
     }
     return v;
   }
@@ -137,37 +149,48 @@ inline Safetensors read_safetensors(const std::filesystem::path& path) {
   return parse_safetensors(bytes, path.string());
 }
 
-/// A float tensor to write: name, shape and values.
-struct FloatTensor {
+/// A tensor to write: name, shape and values, of float (F32) or double (F64).
+template <class T>
+struct TensorToWrite {
+  static_assert(std::is_same_v<T, float> || std::is_same_v<T, double>, "safetensors writes F32 or F64");
   std::string name;
   std::vector<std::size_t> shape;
-  std::span<const float> values;
+  std::span<const T> values;
 };
+using FloatTensor = TensorToWrite<float>;
+using DoubleTensor = TensorToWrite<double>;
 
-/// The bytes of a safetensors file holding the F32 tensors in the given order and the metadata.
+/// The bytes of a safetensors file holding the F32 tensors, then the F64 ones, in the given
+/// order, and the metadata.
 inline std::string encode_safetensors(std::span<const FloatTensor> tensors,
-                                      const std::map<std::string, std::string>& metadata) {
+                                      const std::map<std::string, std::string>& metadata,
+                                      std::span<const DoubleTensor> doubles = {}) {
   nlohmann::ordered_json header = nlohmann::ordered_json::object();
   if (!metadata.empty()) header["__metadata__"] = metadata;
   std::size_t offset = 0;
-  for (const auto& t : tensors) {
+  const auto describe = [&](const auto& t, const char* dtype) {
+    constexpr std::size_t size = sizeof(typename std::decay_t<decltype(t.values)>::value_type);
     std::size_t count = 1;
     for (std::size_t d : t.shape) count *= d;
     if (count != t.values.size()) throw Error("safetensors: tensor '" + t.name + "' values do not fill its shape");
-    header[t.name] = {{"dtype", "F32"}, {"shape", t.shape}, {"data_offsets", {offset, offset + 4 * count}}};
-    offset += 4 * count;
-  }
+    header[t.name] = {{"dtype", dtype}, {"shape", t.shape}, {"data_offsets", {offset, offset + size * count}}};
+    offset += size * count;
+  };
+  for (const auto& t : tensors) describe(t, "F32");
+  for (const auto& t : doubles) describe(t, "F64");
   std::string text = header.dump();
   text.append((8 - text.size() % 8) % 8, ' ');  // align the data to 8 bytes
   std::string out(8, '\0');
   for (int i = 0; i < 8; ++i) out[std::size_t(i)] = char((std::uint64_t(text.size()) >> (8 * i)) & 0xff);
   out += text;
-  for (const auto& t : tensors) {
-    for (float v : t.values) {
-      const auto bits = std::bit_cast<std::uint32_t>(v);
-      for (int i = 0; i < 4; ++i) out += char((bits >> (8 * i)) & 0xff);
+  const auto append = [&](const auto& t) {
+    for (const auto v : t.values) {
+      const auto bits = std::bit_cast<std::conditional_t<sizeof(v) == 4, std::uint32_t, std::uint64_t>>(v);
+      for (std::size_t i = 0; i < sizeof(v); ++i) out += char((bits >> (8 * i)) & 0xff);
     }
-  }
+  };
+  for (const auto& t : tensors) append(t);
+  for (const auto& t : doubles) append(t);
   return out;
 }
 

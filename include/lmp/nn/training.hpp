@@ -86,6 +86,14 @@ class Trainer {
 
   [[nodiscard]] long steps() const noexcept { return steps_; }
 
+  /// The optimiser's state and the step count (which seeds dropout), for checkpoints.
+  [[nodiscard]] Adam::State state() const { return adam_.state(); }
+  /// Goes on from a saved state(); the network's parameters are restored by the caller.
+  void restore(Adam::State s) {
+    steps_ = s.steps;
+    adam_.restore(std::move(s));
+  }
+
  private:
   struct Worker {
     typename Net::Workspace ws;
