@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -183,11 +184,14 @@ TEST_CASE("training set: fit() stopped after an epoch and resumed from its check
   // Other options refuse the checkpoint, naming the one that differs.
   options.batch = 32;
   CHECK_THROWS_WITH_AS(run(3, checkpoint), doctest::Contains("with batch 16, this one has 32"), lmp::Error);
+  options.batch = 16;
+  lmp::test::write_bytes(checkpoint, "not a checkpoint");
+  CHECK_THROWS_WITH_AS(run(3, checkpoint), doctest::Contains("delete it to start the training again"), lmp::Error);
 }
 
 TEST_CASE("training checkpoint: the bytes round-trip exactly; malformed ones raise lmp::Error") {
   lmp::data::TrainingCheckpoint c;
-  c.reports = {{1, 0.7, 0.65, 0.81, 2.5}, {2, 0.1 + 0.2, 1.0 / 3.0, 0.9, 2.25}};
+  c.reports = {{1, 0.7, 0.65, 0.81, 2.5}, {2, 0.1 + 0.2, 1.0 / 3.0, 0.9, 2.25}, {3, NAN, NAN, 0.5, 1.0}};
   c.parameters = {1.5f, -2.0f, 3.0e-8f};
   c.best = {1.0f, 0.0f, -0.0f};
   c.since_best = 1;
@@ -198,8 +202,9 @@ TEST_CASE("training checkpoint: the bytes round-trip exactly; malformed ones rai
     const std::string bytes = lmp::data::encode_checkpoint(c);
     const auto back = lmp::data::parse_checkpoint({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()}, "c");
     CHECK(back.best_loss == best_loss);
-    REQUIRE(back.reports.size() == 2);
+    REQUIRE(back.reports.size() == 3);
     CHECK(back.reports[1].train_loss == 0.1 + 0.2);
+    CHECK(std::isnan(back.reports[2].validation_loss));  // a loss that was not finite stays so
     CHECK(back.reports[1].validation_loss == 1.0 / 3.0);
     CHECK(back.parameters == c.parameters);
     CHECK(back.best == c.best);
@@ -220,7 +225,7 @@ TEST_CASE("training checkpoint: the bytes round-trip exactly; malformed ones rai
   c.reports[1].epoch = 5;
   CHECK_THROWS_WITH_AS(parse(lmp::data::encode_checkpoint(c)), doctest::Contains("not epochs 1, 2"), lmp::Error);
   c.reports[1].epoch = 2;
-  c.since_best = 3;
+  c.since_best = 4;
   CHECK_THROWS_WITH_AS(parse(lmp::data::encode_checkpoint(c)), doctest::Contains("out of range"), lmp::Error);
   // A weight file is not a checkpoint.
   const std::vector<float> values{1.0f};

@@ -16,9 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const lmp::data::TrainingCheckpoint c = lmp::data::parse_checkpoint({data, size}, "fuzz.checkpoint");
     const std::string bytes = lmp::data::encode_checkpoint(c);
     const auto back = lmp::data::parse_checkpoint({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()}, "again");
-    if (back.reports.size() != c.reports.size() || back.options != c.options || back.optimiser.steps != c.optimiser.steps) {
-      std::abort();
-    }
+    if (lmp::data::encode_checkpoint(back) != bytes) std::abort();  // what parses writes back the same
   } catch (const lmp::Error&) {
   }
   return 0;

@@ -93,20 +93,28 @@ namespace {
 template <int Size>
 void check_fastest_against_scalar(const lmp::Heightmap& map, lmp::Rng& rng) {
   const Eigen::Vector2d lo = map.origin(), hi = map.origin() + map.extent();
+  int inside = 0;  // patches wholly on the map, which the vector path samples
   for (int trial = 0; trial < 60; ++trial) {
-    const Eigen::Vector2d centre(lmp::uniform(rng, lo.x() - 0.3, hi.x() + 0.3), lmp::uniform(rng, lo.y() - 0.3, hi.y() + 0.3));
-    const double heading = lmp::uniform(rng, -4, 4), res = lmp::uniform(rng, 0.005, 0.04);
+    const double heading = lmp::uniform(rng, -4, 4), res = lmp::uniform(rng, 0.005, 0.03);
+    // Two in three patches drawn wholly on the map where they fit, the others anywhere.
+    const double margin = trial % 3 != 0 ? 0.75 * Size * res : -0.3;
+    const bool fits = 2 * margin < std::min(map.extent().x(), map.extent().y());
+    inside += trial % 3 != 0 && fits;  // 0.75 Size res from the edges: past the half-diagonal
+    const Eigen::Vector2d centre(lmp::uniform(rng, lo.x() + (fits ? margin : -0.3), hi.x() - (fits ? margin : -0.3)),
+                                 lmp::uniform(rng, lo.y() + (fits ? margin : -0.3), hi.y() - (fits ? margin : -0.3)));
     const lmp::PatchGeometry geometry{.resolution = res, .subtract_centre_height = trial % 2 == 0};
     CAPTURE(Size);
     CAPTURE(trial);
     const auto fast = lmp::extract_patch<Size>(map, centre, heading, geometry);
     const auto scalar = lmp::extract_patch<Size>(map, centre, heading, geometry, lmp::PatchKernel::scalar);
-    CHECK((fast - scalar).cwiseAbs().maxCoeff() <= 1e-6f);
+    // Bit for bit: both round every step alike (the tests build without FMA contraction).
+    CHECK((fast.array() == scalar.array()).all());
     const auto oracle = lmp::test::oracle_patch(map, centre, heading, Size, res, geometry.subtract_centre_height);
     double worst = 0;
     for (int k = 0; k < Size * Size; ++k) worst = std::max(worst, std::abs(double(fast.data()[k]) - oracle[std::size_t(k)]));
     CHECK(worst <= 1e-5);
   }
+  CHECK(inside >= 20);
 }
 
 }  // namespace

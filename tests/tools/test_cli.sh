@@ -415,11 +415,12 @@ cmp -s "$dir/m1.safetensors" "$dir/m2.safetensors" && ok || bad "train: the same
 # Killed (-9) once its first epoch's checkpoint exists, the same command resumes there and
 # writes what the uninterrupted run writes; a run with other options refuses the checkpoint.
 rm -f "$dir"/m4.safetensors*
-train --epochs 4 --patience 9 --out "$dir/m4.safetensors" >/dev/null 2>&1 &
-pid=$!
+"$lmp" train --data "$dir/ds1" --batch 32 --seed 3 --epochs 4 --patience 9 --out "$dir/m4.safetensors" >/dev/null 2>&1 &
+pid=$!  # lmp itself, not a shell function's subshell, so that the kill reaches it
 for _ in $(seq 1200); do [[ -f "$dir/m4.safetensors.checkpoint" ]] && break; sleep 0.05; done
 kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
-[[ -f "$dir/m4.safetensors.checkpoint" && ! -f "$dir/m4.safetensors" ]] && ok || bad "train: interrupted after a checkpoint, before the model"
+! kill -0 "$pid" 2>/dev/null && [[ -f "$dir/m4.safetensors.checkpoint" && ! -f "$dir/m4.safetensors" ]] && ok ||
+  bad "train: killed after a checkpoint, before the model"
 expect_error "train: a checkpoint of other options" "was written by a run with batch 32, this one has 16" \
   train --epochs 4 --patience 9 --batch 16 --out "$dir/m4.safetensors"
 expect_success "train, resumed" train --epochs 4 --patience 9 --out "$dir/m4.safetensors"

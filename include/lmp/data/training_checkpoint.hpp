@@ -93,13 +93,15 @@ inline TrainingCheckpoint parse_checkpoint(std::span<const std::uint8_t> bytes, 
   const auto& reports = field("reports");
   if (!reports.is_array()) throw fail("'reports' is not an array");
   for (const auto& r : reports) {
+    // JSON has no NaN: a loss that was not finite is written as null and read back as NaN.
     if (!r.is_array() || r.size() != 5 || !r[0].is_number_integer() ||
-        !std::all_of(r.begin() + 1, r.end(), [](const nlohmann::json& v) { return v.is_number(); })) {
+        !std::all_of(r.begin() + 1, r.end(), [](const nlohmann::json& v) { return v.is_number() || v.is_null(); })) {
       throw fail("a report is not [epoch, train loss, validation loss, validation AUC, seconds]");
     }
     const auto epoch = r[0].get<std::int64_t>();
     if (epoch != std::int64_t(c.reports.size()) + 1) throw fail("its reports are not epochs 1, 2, ...");
-    c.reports.push_back({int(epoch), r[1].get<double>(), r[2].get<double>(), r[3].get<double>(), r[4].get<double>()});
+    const auto number = [](const nlohmann::json& v) { return v.is_null() ? std::numeric_limits<double>::quiet_NaN() : v.get<double>(); };
+    c.reports.push_back({int(epoch), number(r[1]), number(r[2]), number(r[3]), number(r[4])});
   }
   const auto& best_loss = field("best_loss");
   if (!best_loss.is_null() && !best_loss.is_number()) throw fail("'best_loss' is not a number");

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -165,6 +166,30 @@ void start_regression_at_mean(typename Setup::Net& net, const TrainingSet<Setup>
   if (n > 0) net.parameters().back() = float(sum / double(n));  // the last bias: the regression output's
 }
 
+/// A fingerprint of a dataset's motions and terrains (FNV-1a over their values), so that a
+/// checkpoint is not resumed on other data of the same size.
+inline std::string motions_hash(const Dataset& d) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  const auto mix_bits = [&](std::uint64_t bits) {
+    for (int b = 0; b < 64; b += 8) h = (h ^ ((bits >> b) & 0xff)) * 0x100000001b3ull;
+  };
+  const auto mix = [&](double v) { mix_bits(std::bit_cast<std::uint64_t>(v)); };
+  for (const MotionRecord& r : d.motions) {
+    for (const double v : {double(r.terrain), r.x, r.y, r.theta, double(r.success), r.regression, double(r.failure)}) mix(v);
+    for (const double v : r.motion) mix(v);
+  }
+  for (const TerrainRef& t : d.manifest.terrains) {
+    for (const double v : {double(t.generator == "family"), double(t.family.family), t.family.size, double(t.family.cells),
+                           t.family.max_height, double(t.split)}) {
+      mix(v);
+    }
+    mix_bits(t.family.seed), mix_bits(t.obstacles.seed);
+  }
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+  return text;
+}
+
 /// Trains `net` from He initialisation on the training terrains with Adam, shuffling every
 /// epoch, and keeps the parameters of the epoch with the lowest validation loss (early stopping
 /// after `patience` epochs without improvement). Deterministic for a seed and thread count.
@@ -211,19 +236,26 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
   std::vector<nn::TrainingSample<typename Setup::Net>> batch;
   TrainingCheckpoint state;
   state.best.assign(net.parameters().begin(), net.parameters().end());
-  // What a resumed run must share with the interrupted one to take the same steps.
-  const auto exact = [](double x) {
+  // What a resumed run must share with the interrupted one to take the same steps (the most
+  // epochs and the patience may differ: they only say when to stop).
+  const auto exact = [](double x) {  // 17 digits: the double back exactly
     char text[32];
-    std::snprintf(text, sizeof text, "%a", x);
+    std::snprintf(text, sizeof text, "%.17g", x);
     return std::string(text);
   };
   const std::map<std::string, std::string> options{
-      {"network", std::string(Setup::Net::Arch::name)}, {"batch", std::to_string(o.batch)},
-      {"learning_rate", exact(o.learning_rate)},         {"seed", std::to_string(o.seed)},
-      {"threads", std::to_string(o.threads)},            {"regression_weight", exact(regression_weight)},
-      {"training_motions", std::to_string(train.size())}, {"validation_motions", std::to_string(validation.size())}};
+      {"setup", std::string(Setup::name)},         {"network", std::string(Setup::Net::Arch::name)},
+      {"batch", std::to_string(o.batch)},          {"learning_rate", exact(o.learning_rate)},
+      {"seed", std::to_string(o.seed)},            {"threads", std::to_string(o.threads)},
+      {"regression_weight", exact(regression_weight)}, {"training_motions", std::to_string(train.size())},
+      {"motions_hash", motions_hash(set.dataset())}};
   if (!o.checkpoint.empty() && std::filesystem::exists(o.checkpoint)) {
-    TrainingCheckpoint saved = read_checkpoint(o.checkpoint);
+    TrainingCheckpoint saved;
+    try {
+      saved = read_checkpoint(o.checkpoint);
+    } catch (const Error& e) {
+      throw Error(std::string(e.what()) + " (delete it to start the training again)");
+    }
     for (const auto& [key, value] : options) {
       const auto it = saved.options.find(key);
       const std::string was = it == saved.options.end() ? "none" : it->second;

@@ -38,7 +38,7 @@ enum class PatchKernel { fastest, scalar };
 /// \throws lmp::Error for a non-positive resolution or a non-finite pose.
 template <int Size>
 void extract_patch(const Heightmap& map, const Eigen::Vector2d& position, double heading,
-                   const PatchGeometry& geometry, Patch<Size>& out, PatchKernel kernel = PatchKernel::fastest) {
+                   const PatchGeometry& geometry, Patch<Size>& out, [[maybe_unused]] PatchKernel kernel = PatchKernel::fastest) {
   static_assert(Size >= 1, "a patch has at least one pixel");
   if (!std::isfinite(geometry.resolution) || !(geometry.resolution > 0)) {
     throw Error("patch: resolution must be finite and positive, got " +
@@ -60,15 +60,19 @@ void extract_patch(const Heightmap& map, const Eigen::Vector2d& position, double
     return detail::PatchRow{u0 + ahead * fu, v0 + ahead * fv, nu, nv};
   };
   // The pixels are an affine image of a square: if its corners need no clamping, none does.
-  bool interior = true;
+  // The vector path also keeps 1e-6 cells inside, so that a compiler fusing the scalar corner
+  // arithmetic differently (one rounding less) cannot send it a pixel on the last row.
+  bool interior = true, well_inside = true;
   for (const int i : {0, Size - 1}) {
     for (const double step : {double(-half), double(Size - 1 - half)}) {
       const detail::PatchRow r = row(i);
-      interior = interior && map.grid_interior(r.u + step * r.du, r.v + step * r.dv);
+      const double u = r.u + step * r.du, v = r.v + step * r.dv;
+      interior = interior && map.grid_interior(u, v);
+      well_inside = well_inside && map.grid_interior(u - 1e-6, v - 1e-6) && map.grid_interior(u + 1e-6, v + 1e-6);
     }
   }
 #if LMP_X86_PATCH_AVX512
-  if (interior && kernel == PatchKernel::fastest && detail::cpu_has_avx512() &&
+  if (well_inside && kernel == PatchKernel::fastest && detail::cpu_has_avx512() &&
       map.rows() * map.cols() < (Eigen::Index(1) << 31)) {
     for (int i = 0; i < Size; ++i) detail::sample_row_interior_avx512(map, row(i), -half, Size, centre, out.data() + i * Size);
     return;
