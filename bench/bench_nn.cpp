@@ -165,6 +165,33 @@ void bench_bf16_peak(benchmark::State& state) {
   state.SkipWithError("this CPU lacks AVX-512 BF16");
 }
 
+#if LMP_X86_BF16
+// The int8 peak, for what an int8 trunk could gain (lmp has none: see the README): 12 chains
+// of vpdpbusd (64 multiply-adds of unsigned by signed bytes each, into int32).
+__attribute__((target("avx512f,avx512vnni"))) void int8_peak_loop(benchmark::State& state) {
+  constexpr int chains = 12;
+  __m512i acc[chains];
+  for (int c = 0; c < chains; ++c) acc[c] = _mm512_set1_epi32(c);
+  const __m512i a = _mm512_set1_epi8(3), b = _mm512_set1_epi8(-2);
+  constexpr int inner = 1000;
+  for (auto _ : state) {
+    for (int i = 0; i < inner; ++i) {
+      for (int c = 0; c < chains; ++c) acc[c] = _mm512_dpbusd_epi32(acc[c], a, b);
+    }
+    for (int c = 0; c < chains; ++c) benchmark::DoNotOptimize(acc[c]);
+  }
+  state.counters["GOP_per_s"] =
+      benchmark::Counter(double(state.iterations()) * inner * chains * 64 * 2 * 1e-9, benchmark::Counter::kIsRate);
+}
+#endif
+
+void bench_int8_peak(benchmark::State& state) {
+#if LMP_X86_BF16
+  if (__builtin_cpu_supports("avx512vnni")) return int8_peak_loop(state);
+#endif
+  state.SkipWithError("this CPU lacks AVX-512 VNNI");
+}
+
 using DiffDrive = lmp::nn::DiffDriveNet<float>;
 using Rover = lmp::nn::RoverNet<float>;
 
@@ -172,6 +199,7 @@ using Rover = lmp::nn::RoverNet<float>;
 
 BENCHMARK(bench_fma_peak);
 BENCHMARK(bench_bf16_peak);
+BENCHMARK(bench_int8_peak);
 BENCHMARK_TEMPLATE(bench_full, DiffDrive)->Arg(1)->Arg(64);
 BENCHMARK_TEMPLATE(bench_full, Rover)->Arg(1)->Arg(64);
 BENCHMARK_TEMPLATE(bench_full_bf16, DiffDrive)->Arg(1);
