@@ -77,16 +77,6 @@ Heightmap map_of(const nlohmann::json& parameters) {
 }
 
 #ifdef LMP_HAVE_MUJOCO
-// A pose as a state of the planning space: itself, or its position.
-template <class State>
-State pose_state(const Pose2<double>& q) {
-  if constexpr (std::is_same_v<State, Pose2<double>>) {
-    return q;
-  } else {
-    return q.position();
-  }
-}
-
 // The mask from --mask, within the rover's margin.
 experiment::Mask read_mask(const Command& c, const Heightmap& map) {
   const experiment::Mask inside = experiment::inside_margin(map, RoverSetup::map_margin);
@@ -106,18 +96,11 @@ experiment::PathTrial plan_and_run(const Model& model, const Heightmap& map, sim
   using State = typename Space::State;
   RrtStar<Space, Model, SurvivalRisk> planner(Space(rover_planning_box(map)), model, {},
       {.range = RoverSetup::range, .tau = RoverSetup::tau, .seed = seed, .budget = budget});
-  const auto pose = [&](const State& p) {
-    if constexpr (std::is_same_v<State, Pose2<double>>) {
-      return p;
-    } else {
-      return Pose2<double>{p.x(), p.y(), heading};
-    }
-  };
-  const auto plan = planner.solve(pose_state<State>({start.x(), start.y(), heading}),
-                                  {pose_state<State>({goal.x(), goal.y(), 0}), RoverSetup::goal_tolerance});
+  const auto plan = planner.solve(rover_state<State>({start.x(), start.y(), heading}),
+                                  {rover_state<State>({goal.x(), goal.y(), 0}), RoverSetup::goal_tolerance});
   return experiment::path_trial(plan, [&](const auto& p) {
     std::vector<Pose2<double>> states;
-    for (const auto& q : p.states) states.push_back(pose(q));
+    for (const auto& q : p.states) states.push_back(rover_pose(q, heading));
     return run_rover(simulator, states, experiment::rover_start_noise, noise);
   });
 }

@@ -119,20 +119,9 @@ int plan_rover(const Command& c, std::shared_ptr<const Heightmap> map, const Que
   }
   using State = typename Setup::Space::State;
   const typename Setup::Space space(inside);
-  State start, goal_state;
-  if constexpr (se2) {
-    start = q.start, goal_state = {q.goal.x, q.goal.y, 0};
-  } else {
-    start = q.start.position(), goal_state = q.goal.position();
-  }
-  const Goal<State> goal{goal_state, q.tolerance};
-  const auto pose = [&](const State& s) {
-    if constexpr (se2) {
-      return s;
-    } else {
-      return Pose2<double>{s.x(), s.y(), q.start.theta};
-    }
-  };
+  const State start = rover_state<State>(q.start);
+  const Goal<State> goal{rover_state<State>({q.goal.x, q.goal.y, 0}), q.tolerance};
+  const auto pose = [&](const State& s) { return rover_pose(s, q.start.theta); };
   const std::string planner = c.is_set("planner") ? c.text("planner") : "rrtstar";
   if (planner == "rrt") {
     Rrt<typename Setup::Space, typename Setup::Model, SurvivalRisk> rrt(

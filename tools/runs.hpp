@@ -12,6 +12,7 @@
 #include <limits>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -167,6 +168,25 @@ inline std::pair<std::size_t, std::size_t> shard_of(const Command& c) {
 inline Box<double, 2> rover_planning_box(const Heightmap& map) {
   const Eigen::Vector2d margin = Eigen::Vector2d::Constant(RoverSetup::map_margin);
   return {map.origin() + margin, map.origin() + map.extent() - margin};
+}
+
+/// A rover pose as a state of its planning space (RoverSe2Setup: the pose itself; RoverSetup:
+/// its position), and back, a position being planned at the fixed `heading`.
+template <class State>
+State rover_state(const Pose2<double>& pose) {
+  if constexpr (std::is_same_v<State, Pose2<double>>) {
+    return pose;
+  } else {
+    return pose.position();
+  }
+}
+template <class State>
+Pose2<double> rover_pose(const State& state, double heading) {
+  if constexpr (std::is_same_v<State, Pose2<double>>) {
+    return state;
+  } else {
+    return {state.x(), state.y(), heading};
+  }
 }
 
 }  // namespace lmp::cli
