@@ -50,6 +50,7 @@ nlohmann::json parameters_of(const Command& c, const Budget& budget) {
                    {"min_distance", c.positive("min-distance")},
                    {"seed", c.seed("seed")}};
   p.update(budget_json(budget));
+  if (c.is_set("steering")) p["steering"] = c.text("steering");  // only then: older runs resume
   return p;
 }
 
@@ -186,6 +187,9 @@ Command experiment_command() {
       .option("threads", "T", "pairs planned and executed at once", "1")
       .option("seed", "N", "random seed of the pairs and planners", "0")
       .option("shard", "i/n", "run only the pairs k with k mod n = i", "0/1")
+      .option("steering", "towards-target|along-line",
+              "the simulated rover's controller (default: the setup's, rover towards the target,\n"
+              "rover-se2 along the line; e.g. the fixed-heading plans driven as rover-se2 drives)")
       .required("out", "DIR", "directory for experiment.json, the pictures and the finished pairs (DIR/pairs)");
   budget_options(c, "per pair");
   return c;
@@ -194,6 +198,9 @@ Command experiment_command() {
 int run_experiment(const Command& c) {
   if (c.text("setup") != "rover" && c.text("setup") != "rover-se2") {
     c.fail("--setup must be rover or rover-se2 (the differential drive has lmp experiment door)");
+  }
+  if (c.is_set("steering") && c.text("steering") != "towards-target" && c.text("steering") != "along-line") {
+    c.fail("--steering must be towards-target or along-line, got '" + c.text("steering") + "'");
   }
   const Budget budget = planning_budget(c);
   const nlohmann::json parameters = parameters_of(c, budget);
@@ -230,7 +237,11 @@ int run_experiment(const Command& c) {
   }
   ProgressBar bar("pairs", todo.size());
   const bool se2 = c.text("setup") == RoverSe2Setup::name;
-  parallel_for(todo.size(), threads, [&] { return std::make_unique<sim::RoverSimulator>(*map, rover_parameters(c.text("setup"))); },
+  sim::RoverParameters rover = rover_parameters(c.text("setup"));
+  if (c.is_set("steering")) {
+    rover.steering = c.text("steering") == "along-line" ? sim::RoverSteering::along_line : sim::RoverSteering::towards_target;
+  }
+  parallel_for(todo.size(), threads, [&] { return std::make_unique<sim::RoverSimulator>(*map, rover); },
                [&](std::size_t k, std::unique_ptr<sim::RoverSimulator>& simulator) {
                  const std::size_t i = todo[k];
                  const auto& [start, goal] = pairs[i];

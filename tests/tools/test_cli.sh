@@ -298,6 +298,16 @@ expect_error "experiment: diffdrive" "--setup must be rover or rover-se2" experi
 expect_success "experiment paths rover-se2, 2 pairs" experiment --setup rover-se2 --out "$dir/exp-se2"
 "$lmp_python" -c 'import json,sys; a,b=(json.load(open(f)) for f in sys.argv[1:]); assert a["setup"]=="rover-se2" and a["start_goal_pairs"]==b["start_goal_pairs"] and a["cnn"]["solved"]==2' \
   "$dir/exp-se2/experiment.json" "$dir/exp/experiment.json" && ok || bad "experiment: rover-se2 runs the fixed-heading experiment's pairs"
+# The fixed-heading plans driven by the line-tracking rover: the same plans, another execution.
+expect_success "experiment paths, along-line steering" experiment --steering along-line --out "$dir/exp-steer"
+"$lmp_python" - "$dir/exp-steer/experiment.json" "$dir/exp/experiment.json" <<'PY' && ok || bad "experiment: --steering drives the same plans with another controller, and is recorded"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:])
+assert a["steering"] == "along-line" and "steering" not in b
+assert [p["path"] for p in a["cnn"]["paths"]] == [p["path"] for p in b["cnn"]["paths"]]
+assert [p["run"] for p in a["cnn"]["paths"]] != [p["run"] for p in b["cnn"]["paths"]]
+PY
+expect_error "experiment: unknown steering" "--steering must be towards-target or along-line, got 'sideways'" experiment --steering sideways
 expect_error "experiment: pairs too far apart" "no start/goal pairs" experiment --min-distance 50
 expect_success "terrain mask.png" "$lmp" terrain --family bumps --size 1 --cells 10 --max-height 0.02 --out "$dir/mask.png"
 expect_error "experiment: mask of another size" "they must match" experiment --mask "$dir/mask.png"
