@@ -4,6 +4,7 @@
 // lmp train and lmp eval: a setup's network from a dataset, and its figures on a split.
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -49,6 +50,13 @@ void check_setup(const Command& c, const data::Dataset& d) {
   }
 }
 
+/// The shortest text that reads back as x ("0.001", not "0.00100").
+std::string shortest(double x) {
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text, x).ptr;
+  return {text, end};
+}
+
 template <class Setup>
 int train_with(const Command& c, const data::Dataset& d) {
   const data::TrainingSet<Setup> set(d);
@@ -60,6 +68,10 @@ int train_with(const Command& c, const data::Dataset& d) {
   o.seed = c.seed("seed");
   o.threads = positive_int("threads");
   o.patience = positive_int("patience");
+  o.learning_rate_decay = c.real("lr-decay");
+  if (!(o.learning_rate_decay > 0 && o.learning_rate_decay <= 1)) {
+    c.fail("--lr-decay must be in (0, 1], got " + c.text("lr-decay"));
+  }
   if (c.is_set("regression-weight")) {
     o.regression_weight = c.real("regression-weight");
     if (!(*o.regression_weight >= 0) || !std::isfinite(*o.regression_weight)) {
@@ -98,6 +110,8 @@ int train_with(const Command& c, const data::Dataset& d) {
                                           {"best_epoch", std::to_string(best->epoch)},
                                           {"validation_loss", fixed(best->validation_loss, 6)},
                                           {"validation_auc", fixed(best->validation_auc, 6)},
+                                          {"learning_rate", shortest(o.learning_rate)},
+                                          {"learning_rate_decay", shortest(o.learning_rate_decay)},
                                           {"regression_weight", fixed(o.regression_weight.value_or(training_defaults<Setup>().regression_weight), 6)},
                                           {"mirrored_training_motions", Setup::mirror_symmetric ? "yes" : "no"},
                                           {"seed", std::to_string(o.seed)},
@@ -256,6 +270,7 @@ Command train_command() {
       .option("batch", "B", "mini-batch size", "64")
       .option("lr", "LR", "Adam learning rate", "0.001")
       .option("patience", "P", "epochs without a better validation loss before stopping", "4")
+      .option("lr-decay", "F", "multiplies the learning rate after each epoch without a better validation loss", "1")
       .option("regression-weight", "W", "weight of the regression's squared error (default: 0.25 rover, 1 diffdrive)")
       .option("seed", "S", "random seed (initialisation, shuffling, dropout)", "0")
       .option("threads", "T", "worker threads", "1");

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -153,12 +154,35 @@ TEST_CASE("training set: fit() learns a rule from original and mirrored motions,
   CHECK(loss < loss0);
 }
 
+TEST_CASE("training set: the learning rate decays once per epoch without a better validation loss") {
+  lmp::data::FitOptions o;
+  o.learning_rate = 0.01, o.learning_rate_decay = 0.5;
+  std::vector<lmp::data::EpochReport> reports;
+  const auto epoch = [&](double validation_loss) {
+    reports.push_back({.epoch = int(reports.size()) + 1, .validation_loss = validation_loss});
+    return lmp::data::scheduled_learning_rate(o, reports);
+  };
+  CHECK(lmp::data::scheduled_learning_rate(o, reports) == 0.01);
+  CHECK(epoch(0.9) == 0.01);    // the first loss is the best so far
+  CHECK(epoch(0.8) == 0.01);    // better
+  CHECK(epoch(0.85) == 0.005);  // not better than 0.8
+  CHECK(epoch(0.8) == 0.0025);  // equal is not better
+  CHECK(epoch(0.7) == 0.0025);  // better: kept
+  CHECK(epoch(std::numeric_limits<double>::quiet_NaN()) == 0.00125);
+  o.learning_rate_decay = 1;
+  CHECK(lmp::data::scheduled_learning_rate(o, reports) == 0.01);
+}
+
 TEST_CASE("training set: fit() stopped after an epoch and resumed from its checkpoint ends as the uninterrupted run") {
   const lmp::data::Dataset d = rule_dataset(120);
   const lmp::data::TrainingSet<lmp::RoverSetup> set(d);
   const lmp::test::TempDir dir;
   lmp::data::FitOptions options;
-  options.epochs = 3, options.batch = 16, options.threads = 2, options.learning_rate = 3e-3, options.patience = 5;
+  options.epochs = 4, options.batch = 16, options.threads = 2, options.learning_rate = 3e-3, options.patience = 5;
+  // With a decay, so that the resumed run must recompute its learning rate from the saved
+  // reports: epoch 3 is not better than epoch 2 here, so epoch 4, the only one the resumed run
+  // trains, takes half the rate (checked below).
+  options.learning_rate_decay = 0.5;
   const auto run = [&](int epochs, const std::filesystem::path& checkpoint) {
     auto net = std::make_unique<lmp::RoverSetup::Net>();
     lmp::data::FitOptions o = options;
@@ -166,20 +190,30 @@ TEST_CASE("training set: fit() stopped after an epoch and resumed from its check
     const auto reports = lmp::data::fit<lmp::RoverSetup>(*net, set, o, {}, {});
     return std::pair{std::move(net), reports};
   };
-  const auto [whole, whole_reports] = run(3, {});
+  const auto [whole, whole_reports] = run(4, {});
   const std::filesystem::path checkpoint = dir / "model.checkpoint";
-  const auto [first, first_reports] = run(1, checkpoint);  // as if stopped after epoch 1
+  const auto [first, first_reports] = run(3, checkpoint);  // as if stopped after epoch 3
   REQUIRE(std::filesystem::exists(checkpoint));
-  CHECK(lmp::data::read_checkpoint(checkpoint).reports.size() == 1);
-  const auto [resumed, resumed_reports] = run(3, checkpoint);
-  REQUIRE(resumed_reports.size() == 3);
-  for (std::size_t e = 0; e < 3; ++e) {
+  CHECK(lmp::data::read_checkpoint(checkpoint).reports.size() == 3);
+  const auto [resumed, resumed_reports] = run(4, checkpoint);
+  REQUIRE(resumed_reports.size() == 4);
+  for (std::size_t e = 0; e < 4; ++e) {
     CHECK(resumed_reports[e].epoch == whole_reports[e].epoch);
     CHECK(resumed_reports[e].train_loss == whole_reports[e].train_loss);
     CHECK(resumed_reports[e].validation_loss == whole_reports[e].validation_loss);
   }
   CHECK(std::equal(whole->parameters().begin(), whole->parameters().end(), resumed->parameters().begin()));
-  // The resumed run did train: its weights are not those of epoch 1.
+  REQUIRE(whole_reports[2].validation_loss >= whole_reports[1].validation_loss);
+  CHECK(lmp::data::scheduled_learning_rate(options, std::span(whole_reports).first(3)) == options.learning_rate / 2);
+  // fit() follows the schedule: without the decay, the same run up to epoch 3, another epoch 4.
+  options.learning_rate_decay = 1;
+  const auto [constant, constant_reports] = run(4, {});
+  for (std::size_t e = 0; e < 3; ++e) CHECK(constant_reports[e].validation_loss == whole_reports[e].validation_loss);
+  CHECK(constant_reports[3].validation_loss != whole_reports[3].validation_loss);
+  // A checkpoint of one decay is refused by a run with another.
+  CHECK_THROWS_WITH_AS(run(4, checkpoint), doctest::Contains("with learning_rate_decay 0.5, this one has 1"), lmp::Error);
+  options.learning_rate_decay = 0.5;
+  // The resumed run did train: its weights are not those of epoch 3.
   CHECK(!std::equal(first->parameters().begin(), first->parameters().end(), resumed->parameters().begin()));
   // Other options refuse the checkpoint, naming the one that differs.
   options.batch = 32;

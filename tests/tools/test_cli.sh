@@ -422,6 +422,18 @@ assert len(losses) == 2 and losses[1] < losses[0], losses
 PY
 expect_success "train again" train --out "$dir/m2.safetensors"
 cmp -s "$dir/m1.safetensors" "$dir/m2.safetensors" && ok || bad "train: the same seed gives the same weights"
+# A decay acts from the third epoch on (the first is always the best so far): here it is
+# accepted, changes nothing in two epochs and is recorded.
+expect_success "train with a learning-rate decay" train --lr-decay 0.5 --out "$dir/m2d.safetensors"
+"$lmp_python" - "$dir/m1.safetensors" "$dir/m2d.safetensors" <<'PY' && ok || bad "train: a decay after no plateau gives the same weights, and is recorded"
+import json, struct, sys
+def read(path):
+    raw = open(path, "rb").read()
+    n = struct.unpack("<Q", raw[:8])[0]
+    return json.loads(raw[8:8 + n])["__metadata__"], raw[8 + n:]
+(m1, w1), (m2, w2) = read(sys.argv[1]), read(sys.argv[2])
+assert w1 == w2 and m1["learning_rate_decay"] == "1" and m2["learning_rate_decay"] == "0.5", (m1, m2)
+PY
 # Killed (-9) once its first epoch's checkpoint exists, the same command resumes there and
 # writes what the uninterrupted run writes; a run with other options refuses the checkpoint.
 rm -f "$dir"/m4.safetensors*
@@ -433,6 +445,8 @@ kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
   bad "train: killed after a checkpoint, before the model"
 expect_error "train: a checkpoint of other options" "was written by a run with batch 32, this one has 16" \
   train --epochs 4 --patience 9 --batch 16 --out "$dir/m4.safetensors"
+expect_error "train: a checkpoint of another learning-rate decay" "with learning_rate_decay 1, this one has 0.5" \
+  train --epochs 4 --patience 9 --lr-decay 0.5 --out "$dir/m4.safetensors"
 expect_success "train, resumed" train --epochs 4 --patience 9 --out "$dir/m4.safetensors"
 grep -q "^resuming from $dir/m4.safetensors.checkpoint" "$dir/out" && ok || bad "train says it resumes ($(cat "$dir/out"))"
 expect_success "train, uninterrupted" train --epochs 4 --patience 9 --out "$dir/m5.safetensors"
@@ -460,6 +474,7 @@ PY
 expect_error "train: wrong setup" "does not match the dataset" train --setup rover --out "$dir/m3.safetensors"
 expect_error "train: zero epochs" "--epochs must be in" train --epochs 0 --out "$dir/m3.safetensors"
 expect_error "train: negative learning rate" "--lr' must be positive" train --lr -1 --out "$dir/m3.safetensors"
+expect_error "train: a learning-rate decay above 1" "--lr-decay must be in (0, 1], got 1.5" train --lr-decay 1.5 --out "$dir/m3.safetensors"
 expect_error "train: no dataset" "nowhere/dataset.json: cannot open" "$lmp" train --data "$dir/nowhere" --out "$dir/m3.safetensors"
 expect_error "eval: wrong network" "RoverNet" "$lmp" eval --weights "$dir/rover.safetensors" --data "$dir/ds1" --out "$dir/r.json"
 # bfloat16 convolutions: the shipped rover model's success probabilities stay within 0.01 of

@@ -10,9 +10,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -123,6 +125,9 @@ struct FitOptions {
   std::uint64_t seed = 0;
   int threads = 1;
   int patience = 4;  ///< epochs without a better validation loss before stopping early
+  /// After every epoch without a better validation loss, the learning rate is multiplied by
+  /// this (a step decay on plateaus; 1 keeps it constant).
+  double learning_rate_decay = 1;
   std::optional<double> regression_weight{};  ///< of the squared error in the loss; default: the setup's
   std::optional<bool> mirror{};  ///< add the mirrored training motions; default: if the setup is mirror-symmetric
   /// Where to save a TrainingCheckpoint after every epoch (none if empty); if the file exists,
@@ -190,6 +195,26 @@ inline std::string motions_hash(const Dataset& d) {
   return text;
 }
 
+/// Whether an epoch's validation loss betters the best so far (a NaN never does): the one rule
+/// of early stopping and of the learning-rate schedule.
+inline bool improves(double validation_loss, double best) { return validation_loss < best; }
+
+/// The learning rate of the epoch after `reports`: the initial one, decayed once for every
+/// epoch so far whose validation loss was not the best yet. A function of the reports alone, so
+/// a resumed run recomputes it from its checkpoint.
+inline double scheduled_learning_rate(const FitOptions& o, std::span<const EpochReport> reports) {
+  double rate = o.learning_rate;
+  double best = std::numeric_limits<double>::infinity();
+  for (const EpochReport& r : reports) {
+    if (improves(r.validation_loss, best)) {
+      best = r.validation_loss;
+    } else {
+      rate *= o.learning_rate_decay;
+    }
+  }
+  return rate;
+}
+
 /// Trains `net` from He initialisation on the training terrains with Adam, shuffling every
 /// epoch, and keeps the parameters of the epoch with the lowest validation loss (early stopping
 /// after `patience` epochs without improvement). Deterministic for a seed and thread count.
@@ -202,6 +227,9 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
                              const std::function<void(const EpochReport&)>& on_epoch) {
   if (o.epochs < 1 || o.batch < 1 || !(o.learning_rate > 0) || o.threads < 1 || o.patience < 1) {
     throw Error("training: epochs, batch, learning rate, threads and patience must be positive");
+  }
+  if (!(o.learning_rate_decay > 0 && o.learning_rate_decay <= 1)) {
+    throw Error("training: the learning-rate decay must be in (0, 1]");
   }
   const double regression_weight = o.regression_weight.value_or(training_defaults<Setup>().regression_weight);
   if (!(regression_weight >= 0) || !std::isfinite(regression_weight)) {
@@ -248,7 +276,7 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
       {"batch", std::to_string(o.batch)},          {"learning_rate", exact(o.learning_rate)},
       {"seed", std::to_string(o.seed)},            {"threads", std::to_string(o.threads)},
       {"regression_weight", exact(regression_weight)}, {"training_motions", std::to_string(train.size())},
-      {"motions_hash", motions_hash(set.dataset())}};
+      {"motions_hash", motions_hash(set.dataset())}, {"learning_rate_decay", exact(o.learning_rate_decay)}};
   if (!o.checkpoint.empty() && std::filesystem::exists(o.checkpoint)) {
     TrainingCheckpoint saved;
     try {
@@ -256,6 +284,7 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
     } catch (const Error& e) {
       throw Error(std::string(e.what()) + " (delete it to start the training again)");
     }
+    saved.options.try_emplace("learning_rate_decay", exact(1));  // written before the decay existed
     for (const auto& [key, value] : options) {
       const auto it = saved.options.find(key);
       const std::string was = it == saved.options.end() ? "none" : it->second;
@@ -276,6 +305,7 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
   state.options = options;
   for (int epoch = int(state.reports.size()) + 1; epoch <= o.epochs && state.since_best < o.patience; ++epoch) {
     const auto t0 = std::chrono::steady_clock::now();
+    trainer.set_learning_rate(scheduled_learning_rate(o, state.reports));
     shuffle();
     double loss = 0;
     for (std::size_t start = 0; start < train.size(); start += o.batch) {
@@ -290,7 +320,7 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
     const EpochReport r{epoch, loss / double(train.size()), validation_loss, roc_auc(scores, labels),
                         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
     state.reports.push_back(r);
-    if (r.validation_loss < state.best_loss) {
+    if (improves(r.validation_loss, state.best_loss)) {
       state.best_loss = r.validation_loss;
       std::copy(net.parameters().begin(), net.parameters().end(), state.best.begin());
       state.since_best = 0;

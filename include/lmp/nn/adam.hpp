@@ -44,6 +44,12 @@ class Adam {
   }
 
   [[nodiscard]] long steps() const noexcept { return t_; }
+  /// For schedules: later steps take this rate; the moments are kept.
+  /// \throws lmp::Error unless the rate is positive and finite.
+  void set_learning_rate(double rate) {
+    if (!(rate > 0) || !std::isfinite(rate)) throw Error("Adam: the learning rate must be positive and finite");
+    params_.learning_rate = rate;
+  }
 
   /// What a step depends on besides the gradient: the moment estimates and the step count
   /// (saved in training checkpoints, so that a resumed run takes the same steps).

@@ -85,6 +85,7 @@ class Trainer {
   LossTerms evaluate(std::span<const Sample> samples) { return accumulate(samples, false, false); }
 
   [[nodiscard]] long steps() const noexcept { return steps_; }
+  void set_learning_rate(double rate) { adam_.set_learning_rate(rate); }
 
   /// The optimiser's state and the step count (which seeds dropout), for checkpoints.
   [[nodiscard]] Adam::State state() const { return adam_.state(); }
