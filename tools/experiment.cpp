@@ -10,7 +10,9 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <optional>
+#include <span>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -125,23 +127,17 @@ nlohmann::json model_report(const std::vector<experiment::PathTrial>& trials, co
   return j;
 }
 
-// Writes experiment.json and the pictures into `dir` if every pair is in `store`; else says how
-// many are missing. Returns whether it wrote the report.
+// Writes experiment.json and the pictures into `dir`, over pairs `pairs` of `store` (all of
+// them, or for a partial report those finished so far, recorded as "finished_pairs").
 // `map` is the experiment's map if the caller has it read already, else it is read from the parameters.
-bool write_report_if_complete(const experiment::PairStore& store, const nlohmann::json& parameters,
-                              const std::filesystem::path& dir, const Heightmap* map = nullptr) {
-  const std::size_t n = parameters["pairs"].get<std::size_t>();
-  if (const auto missing = store.missing(n); !missing.empty()) {
-    std::cout << n - missing.size() << " of " << n << " pairs finished in " << store.directory().string()
-              << "; the report follows when every shard has run (the last one writes it, or lmp experiment merge)\n";
-    return false;
-  }
+void write_report(const experiment::PairStore& store, const nlohmann::json& parameters, std::span<const std::size_t> pairs,
+                  const std::filesystem::path& dir, const Heightmap* map = nullptr) {
   const std::optional<Heightmap> read = map ? std::nullopt : std::optional<Heightmap>(map_of(parameters));
   const Heightmap& terrain = map ? *map : *read;
   std::vector<experiment::PathTrial> cnn, geometric;
   nlohmann::json pair_list = nlohmann::json::array();
   const bool baseline = !parameters["baseline_parameters"].is_null();
-  for (std::size_t i = 0; i < n; ++i) {
+  for (const std::size_t i : pairs) {
     const experiment::PairResult r = *store.load(i, sim::failure_names);
     const auto trial = [&](const char* model) {
       const auto it = r.trials.find(model);
@@ -153,11 +149,28 @@ bool write_report_if_complete(const experiment::PairStore& store, const nlohmann
     if (baseline) geometric.push_back(trial("geometric"));
   }
   nlohmann::json report = parameters;
+  if (pairs.size() < parameters["pairs"].get<std::size_t>()) report["finished_pairs"] = pairs;
   report["start_goal_pairs"] = pair_list;
+  std::filesystem::create_directories(dir);
   report["cnn"] = model_report(cnn, terrain, dir, "", "CNN");
   if (baseline) report["geometric"] = model_report(geometric, terrain, dir, "geometric-", "geometric baseline");
   write_json(dir / "experiment.json", report);
   std::cout << "wrote " << dir.string() << "/experiment.json and the pictures\n";
+}
+
+// Writes the report into `dir` if every pair is in `store`; else says how many are missing.
+// Returns whether it wrote the report.
+bool write_report_if_complete(const experiment::PairStore& store, const nlohmann::json& parameters,
+                              const std::filesystem::path& dir, const Heightmap* map = nullptr) {
+  const std::size_t n = parameters["pairs"].get<std::size_t>();
+  if (const auto missing = store.missing(n); !missing.empty()) {
+    std::cout << n - missing.size() << " of " << n << " pairs finished in " << store.directory().string()
+              << "; the report follows when every shard has run (the last one writes it, or lmp experiment merge)\n";
+    return false;
+  }
+  std::vector<std::size_t> all(n);
+  std::iota(all.begin(), all.end(), std::size_t{0});
+  write_report(store, parameters, all, dir, map);
   return true;
 }
 
@@ -272,9 +285,11 @@ Command merge_command() {
   Command c("experiment merge",
             "Merges the finished pairs of lmp experiment paths shards run into separate directories\n"
             "(e.g. on machines without a shared disk) into OUT/pairs, checking that they are of the\n"
-            "same experiment, and writes the report once every pair is there.");
+            "same experiment, and writes the report once every pair is there. With --partial it\n"
+            "reports on the pairs finished so far, into DIR/partial, while the experiment runs.");
   c.required("out", "DIR", "the experiment's directory (lmp experiment paths --out), receives the report")
-      .option("from", "DIR,DIR,...", "other shards' output directories whose pairs to copy into DIR/pairs");
+      .option("from", "DIR,DIR,...", "other shards' output directories whose pairs to copy into DIR/pairs")
+      .flag("partial", "report on the finished pairs alone (DIR/partial/experiment.json lists them)");
   return c;
 }
 
@@ -309,6 +324,16 @@ int run_merge(const Command& c) {
     }
   }
   if (!sources.empty()) std::cout << "copied " << copied << " pairs into " << store.directory().string() << "\n";
+  if (c.is_set("partial")) {
+    std::vector<std::size_t> finished;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (store.has(i)) finished.push_back(i);
+    }
+    if (finished.empty()) c.fail("no pair of " + store.directory().string() + " has finished yet: nothing to report");
+    std::cout << "partial report: " << finished.size() << " of " << n << " pairs finished\n";
+    write_report(store, parameters, finished, dir / "partial");
+    return 0;
+  }
   if (!write_report_if_complete(store, parameters, dir)) {
     const auto missing = store.missing(n);
     c.fail(std::to_string(missing.size()) + " of " + std::to_string(n) + " pairs are missing (the first: pair " +

@@ -280,6 +280,21 @@ grep -q "resuming: $finished pairs" "$dir/out" && ok || bad "experiment: the res
 cmp -s "$dir/e4/experiment.json" "$dir/e4k/experiment.json" && ok || bad "experiment: a resumed run reports what an uninterrupted one does"
 expect_success "experiment: shard 0/2" experiment4 --shard 0/2 --out "$dir/e4s0"
 grep -q "2 of 4 pairs finished" "$dir/out" && [[ ! -e "$dir/e4s0/experiment.json" ]] && ok || bad "experiment: a shard alone writes no report ($(cat "$dir/out"))"
+# While an experiment runs, --partial reports on its finished pairs: the counts are those of the
+# pair files, and the full report is still not written.
+expect_success "merge --partial: one shard's pairs" "$lmp" experiment merge --out "$dir/e4s0" --partial
+"$lmp_python" - "$dir/e4s0" <<'PY' && ok || bad "merge --partial: the report of the finished pairs ($(cat "$dir/out"))"
+import glob, json, os, sys
+root = sys.argv[1]
+r = json.load(open(f"{root}/partial/experiment.json"))
+pairs = [json.load(open(f)) for f in sorted(glob.glob(f"{root}/pairs/pair-*.json"))]
+cnn = [p["trials"]["cnn"] for p in pairs]
+assert r["finished_pairs"] == [0, 2] and len(r["start_goal_pairs"]) == 2, r["finished_pairs"]
+assert r["cnn"]["solved"] == sum(t["solved"] for t in cnn), (r["cnn"]["solved"], cnn)
+succeeded = sum(t["solved"] and t["run"]["success"] for t in cnn)
+assert abs(r["cnn"]["executed_success_rate"] - succeeded / max(1, r["cnn"]["solved"])) < 1e-12
+assert os.path.getsize(f"{root}/partial/paths.png") > 0 and not os.path.exists(f"{root}/experiment.json")
+PY
 expect_success "experiment: shard 1/2" experiment4 --shard 1/2 --out "$dir/e4s1"
 expect_error "merge: a shard alone" "2 of 4 pairs are missing (the first: pair 1)" "$lmp" experiment merge --out "$dir/e4s0"
 expect_success "merge: two shards" "$lmp" experiment merge --out "$dir/e4s0" --from "$dir/e4s1"
@@ -288,6 +303,8 @@ expect_error "experiment: other options into the same directory" '"seed": 0 ther
 expect_error "experiment: another clock into the same directory" '"planning_clock"' experiment4 --clock cpu --out "$dir/e4"
 expect_error "experiment: malformed shard" "--shard needs i/n with 0 <= i < n" experiment4 --shard 2/2 --out "$dir/e4x"
 expect_error "merge: not an experiment" "no parameters.json" "$lmp" experiment merge --out "$dir/nothing"
+mkdir -p "$dir/e4none/pairs" && cp "$dir/e4s0/pairs/parameters.json" "$dir/e4none/pairs/"
+expect_error "merge --partial: no finished pair" "has finished yet: nothing to report" "$lmp" experiment merge --out "$dir/e4none" --partial
 expect_success "experiment: shard 0/2 of another seed" experiment --pairs 4 --seed 3 --shard 0/2 --out "$dir/e4o"
 expect_error "merge: another experiment's shard" "holds the pairs of another experiment" "$lmp" experiment merge --out "$dir/e4o" --from "$dir/e4s1"
 expect_error "merge: empty directory name" "--from needs directories separated by commas" "$lmp" experiment merge --out "$dir/e4" --from "$dir/e4s1,"
