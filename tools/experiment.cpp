@@ -120,7 +120,10 @@ nlohmann::json model_report(const std::vector<experiment::PathTrial>& trials, co
   const nlohmann::json j = experiment::report_json(r, trials, sim::failure_names);
   const auto& t = j["table_1"];
   std::cout << name << ": " << r.solved << " of " << r.trials << " pairs solved, executed success "
-            << 100 * r.executed_success_rate() << "%; AUC motions " << t["motions"]["auc"] << " (" << r.motions.count
+            << 100 * r.executed_success_rate() << "% (predicted " << 100 * r.mean_predicted_path_success
+            << "%; failed first motions " << r.first_motions.failures << " of " << r.first_motions.count
+            << ", last " << r.last_motions.failures << " of " << r.last_motions.count << ", others "
+            << r.middle_motions.failures << " of " << r.middle_motions.count << "); AUC motions " << t["motions"]["auc"] << " (" << r.motions.count
             << "), paths " << t["paths"]["auc"] << " (" << r.paths.count << "), sub-paths " << t["sub_paths"]["auc"] << " ("
             << r.sub_paths.count << "); sub-path ECE " << r.sub_path_ece << ", worst gap in bins of >= 50: "
             << r.sub_path_worst_gap << "\n";

@@ -60,10 +60,21 @@ struct TableRow {
   std::optional<double> auc;  ///< none when every outcome is the same
 };
 
+/// The motions run at one place in their paths: how many, how many failed, their mean
+/// predicted success (to tell failures at a risky start or goal from those on the way).
+struct PlaceRow {
+  std::size_t count = 0, failures = 0;
+  double mean_predicted = 0;
+};
+
 /// What the path experiment measures over a model's trials: Table I (single motions, paths and
-/// sub-paths), the executed success rate and the sub-path calibration and durations.
+/// sub-paths), the executed success rate against the mean predicted one, the motions by their
+/// place in the path, and the sub-path calibration and durations.
 struct PathReport {
   std::size_t trials = 0, solved = 0, succeeded = 0;
+  double mean_predicted_path_success = 0;  ///< over the solved trials
+  /// The first motion of each path, the last (of paths of two or more), those in between.
+  PlaceRow first_motions, middle_motions, last_motions;
   double mean_duration_of_successful_paths = 0;
   TableRow motions, paths, sub_paths;
   std::vector<CalibrationBin> sub_path_calibration;  ///< 20 bins
@@ -110,6 +121,10 @@ inline PathReport analyse(const std::vector<PathTrial>& trials) {
     std::vector<bool> ran_ok;
     std::vector<double> ran_duration;
     for (std::size_t k = 0; k < t.run.segments.size(); ++k) {
+      PlaceRow& place = k == 0 ? r.first_motions : k + 1 == t.predicted_success.size() ? r.last_motions : r.middle_motions;
+      ++place.count;
+      place.failures += !t.run.segments[k].success;
+      place.mean_predicted += t.predicted_success[k];  // a sum until the end
       motion_p.push_back(t.predicted_success[k]);
       motion_ok.push_back(t.run.segments[k].success);
       ran_ok.push_back(t.run.segments[k].success);
@@ -122,6 +137,10 @@ inline PathReport analyse(const std::vector<PathTrial>& trials) {
     }
   }
   r.mean_duration_of_successful_paths = r.succeeded ? executed_time / double(r.succeeded) : 0.0;
+  for (const double p : r.path_predicted) r.mean_predicted_path_success += p / double(r.solved);
+  for (PlaceRow* place : {&r.first_motions, &r.middle_motions, &r.last_motions}) {
+    if (place->count > 0) place->mean_predicted /= double(place->count);
+  }
   r.motions = detail::table_row(motion_p, motion_ok);
   r.paths = detail::table_row(r.path_predicted, path_ok);
   r.sub_paths = detail::table_row(sub_p, sub_ok);
@@ -142,6 +161,9 @@ nlohmann::json report_json(const PathReport& r, const std::vector<PathTrial>& tr
     return nlohmann::json{{"count", t.count}, {"successes", t.successes},
                           {"auc", t.auc ? nlohmann::json(*t.auc) : nlohmann::json(nullptr)}};
   };
+  const auto place = [](const PlaceRow& p) {
+    return nlohmann::json{{"count", p.count}, {"failures", p.failures}, {"mean_predicted_success", p.mean_predicted}};
+  };
   nlohmann::json paths = nlohmann::json::array();
   for (const auto& t : trials) {
     nlohmann::json j{{"solved", t.solved}};
@@ -158,6 +180,9 @@ nlohmann::json report_json(const PathReport& r, const std::vector<PathTrial>& tr
   }
   return {{"solved", r.solved},
           {"executed_success_rate", r.executed_success_rate()},
+          {"mean_predicted_path_success", r.mean_predicted_path_success},
+          {"motions_by_place",
+           {{"first", place(r.first_motions)}, {"middle", place(r.middle_motions)}, {"last", place(r.last_motions)}}},
           {"mean_duration_of_successful_paths", r.mean_duration_of_successful_paths},
           {"table_1", {{"motions", row(r.motions)}, {"paths", row(r.paths)}, {"sub_paths", row(r.sub_paths)}}},
           {"sub_path_calibration", calibration_json(r.sub_path_calibration)},
