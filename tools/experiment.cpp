@@ -10,7 +10,6 @@
 #include <iostream>
 #include <limits>
 #include <memory>
-#include <numeric>
 #include <optional>
 #include <span>
 #include <string>
@@ -121,9 +120,9 @@ nlohmann::json model_report(const std::vector<experiment::PathTrial>& trials, co
   const auto& t = j["table_1"];
   std::cout << name << ": " << r.solved << " of " << r.trials << " pairs solved, executed success "
             << 100 * r.executed_success_rate() << "% (predicted " << 100 * r.mean_predicted_path_success
-            << "%; failed first motions " << r.first_motions.failures << " of " << r.first_motions.count
-            << ", last " << r.last_motions.failures << " of " << r.last_motions.count << ", others "
-            << r.middle_motions.failures << " of " << r.middle_motions.count << "); AUC motions " << t["motions"]["auc"] << " (" << r.motions.count
+            << "%; failed motions: first " << r.first_motions.failures << " of " << r.first_motions.count
+            << ", in between " << r.middle_motions.failures << " of " << r.middle_motions.count << ", last "
+            << r.last_motions.failures << " of " << r.last_motions.count << "); AUC motions " << t["motions"]["auc"] << " (" << r.motions.count
             << "), paths " << t["paths"]["auc"] << " (" << r.paths.count << "), sub-paths " << t["sub_paths"]["auc"] << " ("
             << r.sub_paths.count << "); sub-path ECE " << r.sub_path_ece << ", worst gap in bins of >= 50: "
             << r.sub_path_worst_gap << "\n";
@@ -171,9 +170,8 @@ bool write_report_if_complete(const experiment::PairStore& store, const nlohmann
               << "; the report follows when every shard has run (the last one writes it, or lmp experiment merge)\n";
     return false;
   }
-  std::vector<std::size_t> all(n);
-  std::iota(all.begin(), all.end(), std::size_t{0});
-  write_report(store, parameters, all, dir, map);
+  write_report(store, parameters, store.finished(n), dir, map);
+  std::filesystem::remove_all(dir / "partial");  // superseded
   return true;
 }
 
@@ -289,10 +287,10 @@ Command merge_command() {
             "Merges the finished pairs of lmp experiment paths shards run into separate directories\n"
             "(e.g. on machines without a shared disk) into OUT/pairs, checking that they are of the\n"
             "same experiment, and writes the report once every pair is there. With --partial it\n"
-            "reports on the pairs finished so far, into DIR/partial, while the experiment runs.");
+            "reports on the pairs finished so far, into OUT/partial, while the experiment runs.");
   c.required("out", "DIR", "the experiment's directory (lmp experiment paths --out), receives the report")
       .option("from", "DIR,DIR,...", "other shards' output directories whose pairs to copy into DIR/pairs")
-      .flag("partial", "report on the finished pairs alone (DIR/partial/experiment.json lists them)");
+      .flag("partial", "while pairs are missing, report on the finished ones (OUT/partial; all there: the report)");
   return c;
 }
 
@@ -327,16 +325,12 @@ int run_merge(const Command& c) {
     }
   }
   if (!sources.empty()) std::cout << "copied " << copied << " pairs into " << store.directory().string() << "\n";
-  if (c.is_set("partial")) {
-    std::vector<std::size_t> finished;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (store.has(i)) finished.push_back(i);
-    }
+  if (const auto finished = store.finished(n); c.is_set("partial") && finished.size() < n) {
     if (finished.empty()) c.fail("no pair of " + store.directory().string() + " has finished yet: nothing to report");
     std::cout << "partial report: " << finished.size() << " of " << n << " pairs finished\n";
     write_report(store, parameters, finished, dir / "partial");
     return 0;
-  }
+  }  // with every pair finished, --partial writes the whole report
   if (!write_report_if_complete(store, parameters, dir)) {
     const auto missing = store.missing(n);
     c.fail(std::to_string(missing.size()) + " of " + std::to_string(n) + " pairs are missing (the first: pair " +

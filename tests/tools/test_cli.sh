@@ -291,6 +291,8 @@ pairs = [json.load(open(f)) for f in sorted(glob.glob(f"{root}/pairs/pair-*.json
 cnn = [p["trials"]["cnn"] for p in pairs]
 assert r["finished_pairs"] == [0, 2] and len(r["start_goal_pairs"]) == 2, r["finished_pairs"]
 assert r["cnn"]["solved"] == sum(t["solved"] for t in cnn), (r["cnn"]["solved"], cnn)
+first_failed = sum(t["solved"] and not t["run"]["segments"][0]["success"] for t in cnn)
+assert r["cnn"]["motions_by_place"]["first"]["failures"] == first_failed
 succeeded = sum(t["solved"] and t["run"]["success"] for t in cnn)
 assert abs(r["cnn"]["executed_success_rate"] - succeeded / max(1, r["cnn"]["solved"])) < 1e-12
 assert os.path.getsize(f"{root}/partial/paths.png") > 0 and not os.path.exists(f"{root}/experiment.json")
@@ -299,6 +301,11 @@ expect_success "experiment: shard 1/2" experiment4 --shard 1/2 --out "$dir/e4s1"
 expect_error "merge: a shard alone" "2 of 4 pairs are missing (the first: pair 1)" "$lmp" experiment merge --out "$dir/e4s0"
 expect_success "merge: two shards" "$lmp" experiment merge --out "$dir/e4s0" --from "$dir/e4s1"
 cmp -s "$dir/e4/experiment.json" "$dir/e4s0/experiment.json" && ok || bad "experiment: merged shards report what one run does"
+[[ ! -e "$dir/e4s0/partial" ]] && ok || bad "merge: the whole report removes the partial one"
+rm "$dir/e4s0/experiment.json"
+expect_success "merge --partial: every pair finished" "$lmp" experiment merge --out "$dir/e4s0" --partial
+cmp -s "$dir/e4/experiment.json" "$dir/e4s0/experiment.json" && [[ ! -e "$dir/e4s0/partial" ]] && ok ||
+  bad "merge --partial with every pair finished writes the whole report"
 expect_error "experiment: other options into the same directory" '"seed": 0 there, 1 here' experiment4 --seed 1 --out "$dir/e4"
 expect_error "experiment: another clock into the same directory" '"planning_clock"' experiment4 --clock cpu --out "$dir/e4"
 expect_error "experiment: malformed shard" "--shard needs i/n with 0 <= i < n" experiment4 --shard 2/2 --out "$dir/e4x"

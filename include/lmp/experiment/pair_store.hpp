@@ -86,14 +86,15 @@ class PairStore {
     }
   }
 
-  /// The pairs of [0, count) not finished yet.
-  [[nodiscard]] std::vector<std::size_t> missing(std::size_t count) const {
+  /// The pairs of [0, count) finished, or with `finished` false those not finished yet.
+  [[nodiscard]] std::vector<std::size_t> finished(std::size_t count, bool finished = true) const {
     std::vector<std::size_t> out;
     for (std::size_t i = 0; i < count; ++i) {
-      if (!has(i)) out.push_back(i);
+      if (has(i) == finished) out.push_back(i);
     }
     return out;
   }
+  [[nodiscard]] std::vector<std::size_t> missing(std::size_t count) const { return finished(count, false); }
 
  private:
   std::filesystem::path dir_;

@@ -161,8 +161,9 @@ nlohmann::json report_json(const PathReport& r, const std::vector<PathTrial>& tr
     return nlohmann::json{{"count", t.count}, {"successes", t.successes},
                           {"auc", t.auc ? nlohmann::json(*t.auc) : nlohmann::json(nullptr)}};
   };
-  const auto place = [](const PlaceRow& p) {
-    return nlohmann::json{{"count", p.count}, {"failures", p.failures}, {"mean_predicted_success", p.mean_predicted}};
+  const auto mean = [](double m, std::size_t count) { return count ? nlohmann::json(m) : nlohmann::json(nullptr); };
+  const auto place = [&](const PlaceRow& p) {
+    return nlohmann::json{{"count", p.count}, {"failures", p.failures}, {"mean_predicted_success", mean(p.mean_predicted, p.count)}};
   };
   nlohmann::json paths = nlohmann::json::array();
   for (const auto& t : trials) {
@@ -180,7 +181,7 @@ nlohmann::json report_json(const PathReport& r, const std::vector<PathTrial>& tr
   }
   return {{"solved", r.solved},
           {"executed_success_rate", r.executed_success_rate()},
-          {"mean_predicted_path_success", r.mean_predicted_path_success},
+          {"mean_predicted_path_success", mean(r.mean_predicted_path_success, r.solved)},
           {"motions_by_place",
            {{"first", place(r.first_motions)}, {"middle", place(r.middle_motions)}, {"last", place(r.last_motions)}}},
           {"mean_duration_of_successful_paths", r.mean_duration_of_successful_paths},
