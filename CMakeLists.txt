@@ -55,6 +55,12 @@ if(LMP_NATIVE)
   # No contraction of a * b + c into FMAs: results stay those of the portable build (datasets
   # keep their checksums); the networks' kernels use FMA instructions explicitly anyway.
   target_compile_options(lmp_warnings INTERFACE -march=native -ffp-contract=off)
+  # GCC 12's AVX-512 intrinsics fill don't-care operands with a self-initialised variable
+  # (GCC bug 105593), and Eigen's fixed-size products meet -Waggressive-loop-optimizations
+  # there: false positives in the system headers, which the portable test build, warning-free
+  # under -Werror, still checks for lmp's own code.
+  target_compile_options(lmp_warnings INTERFACE
+    "$<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-uninitialized;-Wno-maybe-uninitialized;-Wno-aggressive-loop-optimizations>")
 endif()
 if(LMP_SANITIZE)
   target_compile_options(lmp_warnings INTERFACE -fsanitize=${LMP_SANITIZE}
