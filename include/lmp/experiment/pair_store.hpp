@@ -86,11 +86,11 @@ class PairStore {
     }
   }
 
-  /// The pairs of [0, count) finished, or with `finished` false those not finished yet.
-  [[nodiscard]] std::vector<std::size_t> finished(std::size_t count, bool finished = true) const {
+  /// The pairs of [0, count) finished, or with `done` false those not finished yet.
+  [[nodiscard]] std::vector<std::size_t> finished(std::size_t count, bool done = true) const {
     std::vector<std::size_t> out;
     for (std::size_t i = 0; i < count; ++i) {
-      if (has(i) == finished) out.push_back(i);
+      if (has(i) == done) out.push_back(i);
     }
     return out;
   }

@@ -44,12 +44,12 @@ namespace patch_avx512 {
 // operators it does, under its default -ffp-contract=fast): each step rounds as the scalar
 // path's does. Masked forms with every lane set, as below.
 constexpr int nearest = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
-LMP_PATCH_AVX512_TARGET inline __m512d add(__m512d a, __m512d b) { return _mm512_maskz_add_round_pd(0xFF, a, b, nearest); }
-LMP_PATCH_AVX512_TARGET inline __m512d sub(__m512d a, __m512d b) { return _mm512_maskz_sub_round_pd(0xFF, a, b, nearest); }
-LMP_PATCH_AVX512_TARGET inline __m512d mul(__m512d a, __m512d b) { return _mm512_maskz_mul_round_pd(0xFF, a, b, nearest); }
-LMP_PATCH_AVX512_TARGET inline __m512 add(__m512 a, __m512 b) { return _mm512_maskz_add_round_ps(0xFFFF, a, b, nearest); }
-LMP_PATCH_AVX512_TARGET inline __m512 sub(__m512 a, __m512 b) { return _mm512_maskz_sub_round_ps(0xFFFF, a, b, nearest); }
-LMP_PATCH_AVX512_TARGET inline __m512 mul(__m512 a, __m512 b) { return _mm512_maskz_mul_round_ps(0xFFFF, a, b, nearest); }
+LMP_PATCH_AVX512_TARGET inline __m512d add(__m512d a, __m512d b) { return _mm512_maskz_add_round_pd(__mmask8(0xFF), a, b, nearest); }
+LMP_PATCH_AVX512_TARGET inline __m512d sub(__m512d a, __m512d b) { return _mm512_maskz_sub_round_pd(__mmask8(0xFF), a, b, nearest); }
+LMP_PATCH_AVX512_TARGET inline __m512d mul(__m512d a, __m512d b) { return _mm512_maskz_mul_round_pd(__mmask8(0xFF), a, b, nearest); }
+LMP_PATCH_AVX512_TARGET inline __m512 add(__m512 a, __m512 b) { return _mm512_maskz_add_round_ps(__mmask16(0xFFFF), a, b, nearest); }
+LMP_PATCH_AVX512_TARGET inline __m512 sub(__m512 a, __m512 b) { return _mm512_maskz_sub_round_ps(__mmask16(0xFFFF), a, b, nearest); }
+LMP_PATCH_AVX512_TARGET inline __m512 mul(__m512 a, __m512 b) { return _mm512_maskz_mul_round_ps(__mmask16(0xFFFF), a, b, nearest); }
 LMP_PATCH_AVX512_TARGET inline __m512 twice(__m256 x) { return _mm512_insertf32x8(_mm512_castps256_ps512(x), x, 1); }  // x | x
 }  // namespace patch_avx512
 
