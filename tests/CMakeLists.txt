@@ -63,6 +63,12 @@ add_test(NAME "planner: memory per tree node stays bounded" COMMAND lmp_tests_me
 add_test(NAME "layers: includes only point down"
          COMMAND ${LMP_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py ${PROJECT_SOURCE_DIR}/include)
 
+# The vector kernels compile unoptimised too (a user's Debug build), warnings as errors.
+add_test(NAME "terrain, nn: the AVX-512 kernels compile at -O0"
+         COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -O0 -fsyntax-only -Wall -Wextra -Wpedantic -Wshadow -Werror
+                 -I${PROJECT_SOURCE_DIR}/include -isystem ${EIGEN3_INCLUDE_DIR}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/terrain/unoptimised_kernels.cpp)
+
 # A stack of layers whose shapes do not chain must fail to compile, with a readable message.
 add_test(NAME "nn: mismatched layers do not compile"
          COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${PROJECT_SOURCE_DIR}/include
