@@ -33,6 +33,10 @@
 #include "progress.hpp"
 #include "runs.hpp"
 
+#ifdef LMP_HAVE_MUJOCO
+#include <lmp/experiment/spawn.hpp>
+#endif
+
 namespace lmp::cli {
 namespace {
 
@@ -60,6 +64,7 @@ nlohmann::json checked_parameters(nlohmann::json p, const std::string& where) {
   const auto need = [&](const char* key, bool ok, const char* what) {
     if (!p.contains(key) || !ok) throw Error(where + ": \"" + key + "\" must be " + what);
   };
+  need("setup", p.contains("setup") && (p["setup"] == RoverSetup::name || p["setup"] == RoverSe2Setup::name), "rover or rover-se2");
   need("map", p.contains("map") && p["map"].is_string(), "the heightmap's file name");
   for (const char* key : {"resolution", "height_scale"}) {
     need(key, p.contains(key) && p[key].is_number() && p[key].get<double>() > 0 && std::isfinite(p[key].get<double>()),
@@ -129,33 +134,60 @@ nlohmann::json model_report(const std::vector<experiment::PathTrial>& trials, co
   return j;
 }
 
+// Each model's report (experiment.json's "cnn" and "geometric") over `results`, their pictures
+// written into `dir` with names starting `prefix`.
+void model_reports(nlohmann::json& report, const std::vector<experiment::PairResult>& results, bool baseline,
+                   const Heightmap& map, const std::filesystem::path& dir, const std::string& prefix, const std::string& about) {
+  std::vector<experiment::PathTrial> cnn, geometric;
+  for (const auto& r : results) {
+    cnn.push_back(r.trials.at("cnn"));
+    if (baseline) geometric.push_back(r.trials.at("geometric"));
+  }
+  report["cnn"] = model_report(cnn, map, dir, prefix, "CNN" + about);
+  if (baseline) report["geometric"] = model_report(geometric, map, dir, prefix + "geometric-", "geometric baseline" + about);
+}
+
 // Writes experiment.json and the pictures into `dir`, over pairs `pairs` of `store` (all of
-// them, or for a partial report those finished so far, recorded as "finished_pairs").
+// them, or for a partial report those finished so far, recorded as "finished_pairs"). With
+// MuJoCo, the report also holds the same figures over the pairs on spawnable ground (the
+// paper's rule; experiment::on_spawnable_ground with `max_tilt` degrees) under "on_spawnable_ground".
 // `map` is the experiment's map if the caller has it read already, else it is read from the parameters.
 void write_report(const experiment::PairStore& store, const nlohmann::json& parameters, std::span<const std::size_t> pairs,
-                  const std::filesystem::path& dir, const Heightmap* map = nullptr) {
+                  const std::filesystem::path& dir, [[maybe_unused]] double max_tilt, const Heightmap* map = nullptr) {
   const std::optional<Heightmap> read = map ? std::nullopt : std::optional<Heightmap>(map_of(parameters));
   const Heightmap& terrain = map ? *map : *read;
-  std::vector<experiment::PathTrial> cnn, geometric;
+  std::vector<experiment::PairResult> results;
   nlohmann::json pair_list = nlohmann::json::array();
   const bool baseline = !parameters["baseline_parameters"].is_null();
   for (const std::size_t i : pairs) {
-    const experiment::PairResult r = *store.load(i, sim::failure_names);
-    const auto trial = [&](const char* model) {
-      const auto it = r.trials.find(model);
-      if (it == r.trials.end()) throw Error(store.file(i).string() + ": has no trial of the " + model + " model");
-      return it->second;
-    };
+    const auto& r = results.emplace_back(*store.load(i, sim::failure_names));
+    if (!r.trials.contains("cnn") || (baseline && !r.trials.contains("geometric"))) {
+      throw Error(store.file(i).string() + ": has no trial of the " + (r.trials.contains("cnn") ? "geometric" : "cnn") + " model");
+    }
     pair_list.push_back({{"start", {r.start.x(), r.start.y()}}, {"goal", {r.goal.x(), r.goal.y()}}});
-    cnn.push_back(trial("cnn"));
-    if (baseline) geometric.push_back(trial("geometric"));
   }
   nlohmann::json report = parameters;
   if (pairs.size() < parameters["pairs"].get<std::size_t>()) report["finished_pairs"] = pairs;
-  report["start_goal_pairs"] = pair_list;
   std::filesystem::create_directories(dir);
-  report["cnn"] = model_report(cnn, terrain, dir, "", "CNN");
-  if (baseline) report["geometric"] = model_report(geometric, terrain, dir, "geometric-", "geometric baseline");
+  model_reports(report, results, baseline, terrain, dir, "", "");
+#ifdef LMP_HAVE_MUJOCO
+  sim::RoverSimulator simulator(terrain, rover_parameters(parameters["setup"].get<std::string>()));
+  std::vector<experiment::PairResult> spawnable;
+  nlohmann::json spawnable_ids = nlohmann::json::array();
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const auto tilts = experiment::spawn_tilts(simulator, results[k].start, results[k].goal);
+    pair_list[k]["start_tilt_degrees"] = tilts.start;
+    pair_list[k]["goal_tilt_degrees"] = tilts.goal;
+    if (experiment::on_spawnable_ground(tilts, max_tilt)) spawnable.push_back(results[k]), spawnable_ids.push_back(pairs[k]);
+  }
+  nlohmann::json& on_ground = report["on_spawnable_ground"];
+  on_ground = {{"max_tilt_degrees", max_tilt}, {"pairs", spawnable_ids}};
+  if (!spawnable.empty()) {
+    model_reports(on_ground, spawnable, baseline, terrain, dir, "spawnable-",
+                  " on spawnable ground (" + std::to_string(spawnable.size()) + " pairs)");
+  }
+#endif
+  report["start_goal_pairs"] = pair_list;
   write_json(dir / "experiment.json", report);
   std::cout << "wrote " << dir.string() << "/experiment.json and the pictures\n";
 }
@@ -163,16 +195,30 @@ void write_report(const experiment::PairStore& store, const nlohmann::json& para
 // Writes the report into `dir` if every pair is in `store`; else says how many are missing.
 // Returns whether it wrote the report.
 bool write_report_if_complete(const experiment::PairStore& store, const nlohmann::json& parameters,
-                              const std::filesystem::path& dir, const Heightmap* map = nullptr) {
+                              const std::filesystem::path& dir, double max_tilt, const Heightmap* map = nullptr) {
   const std::size_t n = parameters["pairs"].get<std::size_t>();
   if (const auto missing = store.missing(n); !missing.empty()) {
     std::cout << n - missing.size() << " of " << n << " pairs finished in " << store.directory().string()
               << "; the report follows when every shard has run (the last one writes it, or lmp experiment merge)\n";
     return false;
   }
-  write_report(store, parameters, store.finished(n), dir, map);
+  write_report(store, parameters, store.finished(n), dir, max_tilt, map);
   std::filesystem::remove_all(dir / "partial");  // superseded
   return true;
+}
+
+// --spawn-tilt: which pairs the report's "on_spawnable_ground" keeps (a report's choice, not
+// the experiment's: pairs are planned and run whatever it is).
+void spawn_tilt_option(Command& c) {
+  c.option("spawn-tilt", "DEG",
+           "report also on the pairs whose ends the rover settles on within DEG of level\n"
+           "(spawnable ground: the paper kept only such pairs)",
+           "20");  // experiment::rover_spawn_max_tilt_degrees
+}
+double spawn_tilt_of(const Command& c) {
+  const double degrees = c.positive("spawn-tilt");
+  if (degrees > 90) c.fail("--spawn-tilt must be in (0, 90] degrees, got " + c.text("spawn-tilt"));
+  return degrees;
 }
 
 }  // namespace
@@ -205,6 +251,7 @@ Command experiment_command() {
               "the simulated rover's controller (default: the setup's, rover towards the target,\n"
               "rover-se2 along the line; e.g. the fixed-heading plans driven as rover-se2 drives)")
       .required("out", "DIR", "directory for experiment.json, the pictures and the finished pairs (DIR/pairs)");
+  spawn_tilt_option(c);
   budget_options(c, "per pair");
   return c;
 }
@@ -218,6 +265,7 @@ int run_experiment(const Command& c) {
   }
   const Budget budget = planning_budget(c);
   const nlohmann::json parameters = parameters_of(c, budget);
+  [[maybe_unused]] const double max_tilt = spawn_tilt_of(c);
 #ifndef LMP_HAVE_MUJOCO
   no_mujoco(c);
 #else
@@ -259,7 +307,7 @@ int run_experiment(const Command& c) {
                [&](std::size_t k, std::unique_ptr<sim::RoverSimulator>& simulator) {
                  const std::size_t i = todo[k];
                  const auto& [start, goal] = pairs[i];
-                 const double heading = std::atan2(goal.y() - start.y(), goal.x() - start.x());  // facing the goal
+                 const double heading = experiment::start_heading(start, goal);
                  const Rng noise(derive_seed(seed, i));  // the same start for both models
                  experiment::PairResult result{start, goal, {}};
                  if (se2) {
@@ -277,7 +325,7 @@ int run_experiment(const Command& c) {
                },
                [&](std::size_t) { bar.add(1); });
   bar.finish();
-  write_report_if_complete(store, parameters, dir, map.get());
+  write_report_if_complete(store, parameters, dir, max_tilt, map.get());
   return 0;
 #endif
 }
@@ -291,10 +339,12 @@ Command merge_command() {
   c.required("out", "DIR", "the experiment's directory (lmp experiment paths --out), receives the report")
       .option("from", "DIR,DIR,...", "other shards' output directories whose pairs to copy into DIR/pairs")
       .flag("partial", "while pairs are missing, report on the finished ones (OUT/partial; all there: the report)");
+  spawn_tilt_option(c);
   return c;
 }
 
 int run_merge(const Command& c) {
+  const double max_tilt = spawn_tilt_of(c);
   const std::filesystem::path dir = c.text("out");
   std::vector<std::filesystem::path> sources;
   if (c.is_set("from")) {
@@ -328,10 +378,10 @@ int run_merge(const Command& c) {
   if (const auto finished = store.finished(n); c.is_set("partial") && finished.size() < n) {
     if (finished.empty()) c.fail("no pair of " + store.directory().string() + " has finished yet: nothing to report");
     std::cout << "partial report: " << finished.size() << " of " << n << " pairs finished\n";
-    write_report(store, parameters, finished, dir / "partial");
+    write_report(store, parameters, finished, dir / "partial", max_tilt);
     return 0;
   }  // with every pair finished, --partial writes the whole report
-  if (!write_report_if_complete(store, parameters, dir)) {
+  if (!write_report_if_complete(store, parameters, dir, max_tilt)) {
     const auto missing = store.missing(n);
     c.fail(std::to_string(missing.size()) + " of " + std::to_string(n) + " pairs are missing (the first: pair " +
            std::to_string(missing.front()) + "): run the shards that hold them, or give their directories with --from");

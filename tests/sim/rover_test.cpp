@@ -9,6 +9,7 @@
 #include <cmath>
 #include <vector>
 
+#include <lmp/experiment/spawn.hpp>
 #include <lmp/random.hpp>
 #include <lmp/sim/rover.hpp>
 
@@ -74,6 +75,32 @@ TEST_CASE("rover: the same start and target give the same outcome; off-map start
   CHECK(oa.duration == ob.duration);
   CHECK(oa.end == ob.end);
   CHECK_THROWS_AS((void)a.settle({-1, 2, 0}), lmp::Error);
+}
+
+TEST_CASE("rover spawn: put down on a plane, it settles at the plane's angle, whatever its heading; pairs beyond 20 degrees are not spawnable") {
+  for (const double degrees : {0.0, 10.0, 30.0}) {
+    CAPTURE(degrees);
+    const double slope = std::tan(degrees * M_PI / 180);
+    const auto map = map_of([&](double x, double y) { return slope * (0.6 * x + 0.8 * y); });
+    lmp::sim::RoverSimulator sim(map);
+    for (const double heading : {0.0, 1.0, 2.5}) {
+      (void)sim.settle({2.5, 2.5, heading});
+      CHECK(std::abs(sim.tilt() * 180 / M_PI - degrees) < 1.0);  // its up axis is the plane's normal
+    }
+    const auto tilts = lmp::experiment::spawn_tilts(sim, {1.5, 1.5}, {3.5, 3});
+    CHECK(std::abs(tilts.start - degrees) < 1.0);
+    CHECK(std::abs(tilts.goal - degrees) < 1.0);
+    CHECK(lmp::experiment::on_spawnable_ground(tilts) == (degrees < 20));
+  }
+  // Either end alone decides: a goal on the rim of a 0.18 m hole (the rover leans into it).
+  const auto holed = map_of([](double x, double y) { return std::hypot(x - 3.6, y - 2.5) < 0.3 ? -0.18 : 0.0; });
+  lmp::sim::RoverSimulator sim(holed);
+  const auto tilts = lmp::experiment::spawn_tilts(sim, {1, 2.5}, {3.4, 2.5});  // the front wheels over the hole
+  CHECK(tilts.start < 0.5);
+  CHECK(tilts.goal > 20);
+  CHECK_FALSE(lmp::experiment::on_spawnable_ground(tilts));
+  CHECK(lmp::experiment::on_spawnable_ground({tilts.goal, tilts.start}, 90));
+  CHECK_THROWS_AS((void)lmp::experiment::spawn_tilts(sim, {-1, 2}, {3, 2}), lmp::Error);
 }
 
 // Path failures should come from the terrain, not from the controller: the line-tracking rover

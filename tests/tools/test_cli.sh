@@ -268,6 +268,38 @@ PY
 # two shards merged from their own directories give the bytes of one uninterrupted run.
 experiment4() { experiment --pairs 4 --threads 1 "$@"; }
 expect_success "experiment paths, 4 pairs" experiment4 --out "$dir/e4"
+# The paper's rule for pairs: the report over those whose ends the rover settles on within
+# 20 degrees of level, the tilts listed per pair (a unit test checks them on planes).
+"$lmp_python" - "$dir/e4" <<'PY' && ok || bad "experiment: the report over the pairs on spawnable ground"
+import json, os, sys
+root = sys.argv[1]
+r = json.load(open(f"{root}/experiment.json"))
+ground, pairs = r["on_spawnable_ground"], r["start_goal_pairs"]
+assert ground["max_tilt_degrees"] == 20
+kept = [i for i, p in enumerate(pairs) if max(p["start_tilt_degrees"], p["goal_tilt_degrees"]) <= 20]
+assert all(0 <= p["start_tilt_degrees"] < 90 and 0 <= p["goal_tilt_degrees"] < 90 for p in pairs)
+assert ground["pairs"] == kept and kept, (ground["pairs"], pairs)
+assert ground["cnn"]["paths"] == [r["cnn"]["paths"][i] for i in kept]
+assert ground["cnn"]["solved"] == sum(r["cnn"]["paths"][i]["solved"] for i in kept)
+assert os.path.getsize(f"{root}/spawnable-paths.png") > 0
+PY
+# A stricter rule over the same pairs: a report's choice (merge writes it again), which leaves
+# out pairs here; the pairs themselves stay.
+cp -r "$dir/e4" "$dir/e4t"
+expect_success "merge --spawn-tilt 10" "$lmp" experiment merge --out "$dir/e4t" --spawn-tilt 10
+"$lmp_python" - "$dir/e4t" <<'PY' && ok || bad "merge --spawn-tilt: the pairs within 10 degrees"
+import json, sys
+r = json.load(open(f"{sys.argv[1]}/experiment.json"))
+ground, pairs = r["on_spawnable_ground"], r["start_goal_pairs"]
+kept = [i for i, p in enumerate(pairs) if max(p["start_tilt_degrees"], p["goal_tilt_degrees"]) <= 10]
+assert ground["max_tilt_degrees"] == 10 and ground["pairs"] == kept and 0 < len(kept) < len(pairs), (ground["pairs"], pairs)
+assert ground["cnn"]["solved"] == sum(r["cnn"]["paths"][i]["solved"] for i in kept)
+PY
+cmp -s "$dir/e4/pairs/pair-000000.json" "$dir/e4t/pairs/pair-000000.json" && ok || bad "merge --spawn-tilt left the pairs as they were"
+for tilt in 0 91 nan; do
+  expect_error "merge --spawn-tilt $tilt" "--spawn-tilt" "$lmp" experiment merge --out "$dir/e4t" --spawn-tilt "$tilt"
+done
+expect_error "experiment: --spawn-tilt out of range" "--spawn-tilt must be in (0, 90] degrees, got 95" experiment4 --spawn-tilt 95 --out "$dir/e4x"
 "$lmp" "${experiment_options[@]}" --pairs 4 --threads 1 --out "$dir/e4k" >/dev/null 2>&1 &
 victim=$!
 for _ in $(seq 600); do [[ -e "$dir/e4k/pairs/pair-000000.json" ]] && break; sleep 0.1; done

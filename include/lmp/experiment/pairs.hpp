@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <utility>
@@ -60,6 +61,11 @@ inline Mask restricted(Mask mask, const Image& image, const std::string& name) {
     }
   }
   return mask;
+}
+
+/// The heading the rover starts a pair with: facing the goal.
+inline double start_heading(const Eigen::Vector2d& start, const Eigen::Vector2d& goal) {
+  return std::atan2(goal.y() - start.y(), goal.x() - start.x());
 }
 
 /// `n` start/goal pairs at cell centres the mask allows, at least `min_distance` apart.
