@@ -77,9 +77,12 @@ set_tests_properties("nn: mismatched layers do not compile" PROPERTIES
                      PASS_REGULAR_EXPRESSION "output shape differs from the next layer's input shape")
 
 if(TARGET lmp_cli)
-  add_test(NAME "tools: lmp command line" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_cli.sh
-                                                  $<TARGET_FILE:lmp_cli> ${LMP_DEBIAN_PYTHON})
-  set_tests_properties("tools: lmp command line" PROPERTIES SKIP_RETURN_CODE ${LMP_SKIP_RETURN_CODE})
+  # In two parts, which run side by side: under the sanitizers the whole takes 19 minutes.
+  foreach(part 1 2)
+    add_test(NAME "tools: lmp command line, part ${part}" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_cli.sh
+                                                          $<TARGET_FILE:lmp_cli> ${LMP_DEBIAN_PYTHON} ${part})
+    set_tests_properties("tools: lmp command line, part ${part}" PROPERTIES SKIP_RETURN_CODE ${LMP_SKIP_RETURN_CODE})
+  endforeach()
   # lmp predict against PyTorch (Debian python3-torch, installed by scripts/setup).
   add_test(NAME "nn: agreement with PyTorch"
            COMMAND ${LMP_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/nn/torch_agreement.py $<TARGET_FILE:lmp_cli>)

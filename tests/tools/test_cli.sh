@@ -1,10 +1,15 @@
 #!/usr/bin/env bash
 # The lmp command line: the jobs work, and every bad input gets a one-line message naming the
 # problem, a non-zero exit, and leaves existing outputs untouched.
-# usage: test_cli.sh path/to/lmp [python3]
+# usage: test_cli.sh path/to/lmp [python3] [1|2]
+# Part 1 covers terrain, picture, predict, plan, execute and the experiments; part 2 collect,
+# train and eval; without a part, both. CTest runs the two side by side.
 set -u
 lmp=$1
 lmp_python=${2:-python3}
+part=${3:-both}
+[[ $part == 1 || $part == 2 || $part == both ]] || { echo "test_cli.sh: the part must be 1 or 2, got '$part'" >&2; exit 2; }
+models=$(cd "$(dirname "$0")/../../models" && pwd)
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 passed=0
@@ -36,6 +41,7 @@ expect_error() {
   ok
 }
 
+if [[ $part != 2 ]]; then
 # --- the jobs work -------------------------------------------------------------------------
 expect_success "help" "$lmp" --help
 grep -q "terrain" "$dir/out" && ok || bad "help lists the terrain command"
@@ -179,7 +185,6 @@ expect_error "weights: unknown setup" "--setup must be rover, rover-se2 or diffd
 cmp -s "$dir/plan.json" "$dir/keep.json" && ok || bad "a failed plan left the existing plan untouched"
 expect_error "plan: start in the rover's margin" "of the map's edge" plan_rover --start 0.3,2,0
 # --- lmp execute and lmp experiment paths -------------------------------------------------
-models=$(cd "$(dirname "$0")/../../models" && pwd)
 # The SE(2) rover: every state carries the heading of travel from the state before, and the
 # simulated rover arrives with about that heading.
 expect_success "plan rover-se2" plan_rover --setup rover-se2 --weights "$models/rover.safetensors" --out "$dir/se2.json"
@@ -397,6 +402,10 @@ expect_error "experiment: malformed baseline" "\"success\" must be an array of 6
 echo '{"footprint_radius": -1, "success": [1, 2, 3, 4, 5, 6], "duration": [0, 0, 0]}' >"$dir/bad-geo.json"
 expect_error "experiment: negative footprint" "must be a positive number" experiment --baseline "$dir/bad-geo.json"
 expect_error "baseline: unknown split" "--split must be train, validation or evaluation" "$lmp" baseline --data "$models/../data/rover" --split test --out "$dir/geo2.json"
+cmp -s "$dir/p2.png" "$dir/keep.png" && ok || bad "a failed command left the existing output untouched"
+fi
+
+if [[ $part != 1 ]]; then
 # --- lmp collect ---------------------------------------------------------------------------
 collect() { "$lmp" collect --setup diffdrive --terrains 3 --motions 2500 --chunk 500 --seed 4 "$@"; }
 expect_success "collect, 1 thread" collect --threads 1 --out "$dir/ds1"
@@ -532,7 +541,7 @@ expect_error "train: zero epochs" "--epochs must be in" train --epochs 0 --out "
 expect_error "train: negative learning rate" "--lr' must be positive" train --lr -1 --out "$dir/m3.safetensors"
 expect_error "train: a learning-rate decay above 1" "--lr-decay must be in (0, 1], got 1.5" train --lr-decay 1.5 --out "$dir/m3.safetensors"
 expect_error "train: no dataset" "nowhere/dataset.json: cannot open" "$lmp" train --data "$dir/nowhere" --out "$dir/m3.safetensors"
-expect_error "eval: wrong network" "RoverNet" "$lmp" eval --weights "$dir/rover.safetensors" --data "$dir/ds1" --out "$dir/r.json"
+expect_error "eval: wrong network" "RoverNet" "$lmp" eval --weights "$models/rover.safetensors" --data "$dir/ds1" --out "$dir/r.json"
 # bfloat16 convolutions: the shipped rover model's success probabilities stay within 0.01 of
 # float on the evaluation terrains, and its AUC within 0.002 (measured: 0.0084 and 0.0000).
 expect_success "eval the shipped rover model in bf16" "$lmp" eval --weights "$models/rover.safetensors" \
@@ -549,7 +558,7 @@ PY
 expect_error "eval: unknown precision" "--precision must be fp32 or bf16, got 'int4'" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --precision int4 --out "$dir/r.json"
 expect_error "eval: unknown split" "--split must be" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --split test --out "$dir/r.json"
 expect_error "eval: tau 1" "--tau must lie in (0, 1)" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --tau 1 --out "$dir/r.json"
-cmp -s "$dir/p2.png" "$dir/keep.png" && ok || bad "a failed command left the existing output untouched"
+fi
 find "$dir" -name '*.tmp-*' | grep -q . && bad "a temporary file was left behind" || ok
 
 echo "$passed passed, $failed failed, $skipped skipped"
