@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <lmp/experiment/pair_store.hpp>
+#include <lmp/experiment/paired.hpp>
 #include <lmp/experiment/pairs.hpp>
 #include <lmp/experiment/paths.hpp>
 #include <lmp/experiment/start_noise.hpp>
@@ -135,7 +136,8 @@ nlohmann::json model_report(const std::vector<experiment::PathTrial>& trials, co
 }
 
 // Each model's report (experiment.json's "cnn" and "geometric") over `results`, their pictures
-// written into `dir` with names starting `prefix`.
+// written into `dir` with names starting `prefix`, and how the two compare on the pairs both
+// solve ("both_solved").
 void model_reports(nlohmann::json& report, const std::vector<experiment::PairResult>& results, bool baseline,
                    const Heightmap& map, const std::filesystem::path& dir, const std::string& prefix, const std::string& about) {
   std::vector<experiment::PathTrial> cnn, geometric;
@@ -144,7 +146,18 @@ void model_reports(nlohmann::json& report, const std::vector<experiment::PairRes
     if (baseline) geometric.push_back(r.trials.at("geometric"));
   }
   report["cnn"] = model_report(cnn, map, dir, prefix, "CNN" + about);
-  if (baseline) report["geometric"] = model_report(geometric, map, dir, prefix + "geometric-", "geometric baseline" + about);
+  if (!baseline) return;
+  report["geometric"] = model_report(geometric, map, dir, prefix + "geometric-", "geometric baseline" + about);
+  const experiment::PairedSuccess s = experiment::paired_success(cnn, geometric);
+  report["both_solved"] = {{"pairs", s.pairs},
+                           {"cnn_succeeded", s.first},
+                           {"geometric_succeeded", s.second},
+                           {"only_cnn", s.only_first},
+                           {"only_geometric", s.only_second},
+                           {"sign_test_p", s.sign_test_p}};
+  std::cout << "on the " << s.pairs << " pairs both solve" << about << ": the CNN's runs succeeded " << s.first
+            << " times, the baseline's " << s.second << " (the CNN's alone " << s.only_first << ", the baseline's alone "
+            << s.only_second << "; sign test p = " << s.sign_test_p << ")\n";
 }
 
 // Writes experiment.json and the pictures into `dir`, over pairs `pairs` of `store` (all of

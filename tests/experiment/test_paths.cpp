@@ -2,8 +2,12 @@
 // Copyright (c) 2026 the lmp authors
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <bit>
+#include <cstdlib>
 #include <vector>
 
+#include <lmp/experiment/paired.hpp>
 #include <lmp/experiment/paths.hpp>
 #include <lmp/sim/failure.hpp>
 
@@ -61,4 +65,39 @@ TEST_CASE("path experiment: counts, mean predicted success and motions by place,
   CHECK(j["mean_predicted_path_success"].get<double>() == doctest::Approx(0.4792));
   CHECK(j["motions_by_place"]["last"]["failures"].get<int>() == 1);
   CHECK(j["motions_by_place"]["first"]["count"].get<int>() == 5);
+}
+
+TEST_CASE("path experiment: the sign test against every outcome of n fair coins, and by hand") {
+  // Brute force: the share of the 2^n outcomes at least as far from n/2 as a split of a to b.
+  for (std::size_t n = 0; n <= 12; ++n) {
+    for (std::size_t a = 0; a <= n; ++a) {
+      std::size_t extreme = 0;
+      for (unsigned outcome = 0; outcome < (1u << n); ++outcome) {
+        const auto heads = std::size_t(std::popcount(outcome));
+        const long d = std::labs(2 * long(heads) - long(n)), da = std::labs(2 * long(a) - long(n));
+        extreme += d >= da;
+      }
+      CAPTURE(n);
+      CAPTURE(a);
+      CHECK(sign_test_p(a, n - a) == doctest::Approx(double(extreme) / double(1u << n)).epsilon(1e-12));
+    }
+  }
+  CHECK(sign_test_p(5, 9) == doctest::Approx(2.0 * (1 + 14 + 91 + 364 + 1001 + 2002) / 16384));
+  CHECK(sign_test_p(0, 6) == doctest::Approx(2.0 / 64));
+  CHECK(sign_test_p(400, 500) < 0.01);  // large n, in logs
+}
+
+TEST_CASE("path experiment: two models on the pairs both solve, by hand") {
+  const PathTrial won = trial({0.9}, {true}), lost = trial({0.9}, {false}), unsolved{};
+  const std::vector<PathTrial> cnn{won, won, lost, won, unsolved, won};
+  const std::vector<PathTrial> geometric{won, lost, lost, unsolved, won, lost};
+  const PairedSuccess s = paired_success(cnn, geometric);
+  CHECK(s.pairs == 4);  // pairs 0, 1, 2, 5
+  CHECK(s.first == 3);
+  CHECK(s.second == 1);
+  CHECK(s.only_first == 2);
+  CHECK(s.only_second == 0);
+  CHECK(s.ahead() == 2);
+  CHECK(s.sign_test_p == doctest::Approx(0.5));  // 2 of 2: 2 * 1/4
+  CHECK_THROWS_AS((void)paired_success(cnn, std::vector<PathTrial>(2)), lmp::Error);
 }

@@ -397,6 +397,16 @@ expect_success "eval the shipped rover model" "$lmp" eval --weights "$models/rov
 expect_success "experiment with the baseline" experiment --baseline "$dir/geo.json"
 "$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert len(r["geometric"]["paths"]) == len(r["cnn"]["paths"]) == 2 and r["cnn"]["solved"] == r["geometric"]["solved"] == 2' \
   "$dir/exp/experiment.json" && ok || bad "the experiment reports both models on the same pairs, all solved"
+"$lmp_python" - "$dir/exp/experiment.json" <<'PY' && ok || bad "experiment: the two models on the pairs both solve"
+import json, sys
+r = json.load(open(sys.argv[1]))
+both, runs = r["both_solved"], list(zip(r["cnn"]["paths"], r["geometric"]["paths"]))
+runs = [(c["run"]["success"], g["run"]["success"]) for c, g in runs if c["solved"] and g["solved"]]
+assert both["pairs"] == len(runs) and both["cnn_succeeded"] == sum(c for c, _ in runs), (both, runs)
+assert both["geometric_succeeded"] == sum(g for _, g in runs)
+assert both["only_cnn"] == sum(c and not g for c, g in runs) and both["only_geometric"] == sum(g and not c for c, g in runs)
+assert 0 < both["sign_test_p"] <= 1
+PY
 echo '{"footprint_radius": 0.3, "success": [1, 2], "duration": [0, 0, 0]}' >"$dir/bad-geo.json"
 expect_error "experiment: malformed baseline" "\"success\" must be an array of 6 numbers" experiment --baseline "$dir/bad-geo.json"
 echo '{"footprint_radius": -1, "success": [1, 2, 3, 4, 5, 6], "duration": [0, 0, 0]}' >"$dir/bad-geo.json"
