@@ -139,26 +139,64 @@ nlohmann::json model_report(const std::vector<experiment::PathTrial>& trials, co
 // written into `dir` with names starting `prefix`, and how the two compare on the pairs both
 // solve ("both_solved").
 void model_reports(nlohmann::json& report, const std::vector<experiment::PairResult>& results, bool baseline,
-                   const Heightmap& map, const std::filesystem::path& dir, const std::string& prefix, const std::string& about) {
+                   const Heightmap& map, const std::filesystem::path& dir, const std::string& prefix,
+                   const std::string& label_suffix) {
   std::vector<experiment::PathTrial> cnn, geometric;
   for (const auto& r : results) {
     cnn.push_back(r.trials.at("cnn"));
     if (baseline) geometric.push_back(r.trials.at("geometric"));
   }
-  report["cnn"] = model_report(cnn, map, dir, prefix, "CNN" + about);
+  report["cnn"] = model_report(cnn, map, dir, prefix, "CNN" + label_suffix);
   if (!baseline) return;
-  report["geometric"] = model_report(geometric, map, dir, prefix + "geometric-", "geometric baseline" + about);
+  report["geometric"] = model_report(geometric, map, dir, prefix + "geometric-", "geometric baseline" + label_suffix);
   const experiment::PairedSuccess s = experiment::paired_success(cnn, geometric);
   report["both_solved"] = {{"pairs", s.pairs},
-                           {"cnn_succeeded", s.first},
-                           {"geometric_succeeded", s.second},
+                           {"cnn_succeeded", s.first_succeeded},
+                           {"geometric_succeeded", s.second_succeeded},
                            {"only_cnn", s.only_first},
                            {"only_geometric", s.only_second},
                            {"sign_test_p", s.sign_test_p}};
-  std::cout << "on the " << s.pairs << " pairs both solve" << about << ": the CNN's runs succeeded " << s.first
-            << " times, the baseline's " << s.second << " (the CNN's alone " << s.only_first << ", the baseline's alone "
+  std::cout << "on the " << s.pairs << " pairs both solve" << label_suffix << ": the CNN's runs succeeded " << s.first_succeeded
+            << " times, the baseline's " << s.second_succeeded << " (the CNN's alone " << s.only_first << ", the baseline's alone "
             << s.only_second << "; sign test p = " << s.sign_test_p << ")\n";
 }
+
+#ifdef LMP_HAVE_MUJOCO
+// experiment.json's "on_spawnable_ground": the reports over the pairs `pairs` of `store` (their
+// `results`) whose ends the rover settles on within `max_tilt` degrees of level, the paper's
+// rule (experiment::on_spawnable_ground); each pair's tilts go into `pair_list`.
+nlohmann::json spawnable_report(const experiment::PairStore& store, std::span<const std::size_t> pairs,
+                                const std::vector<experiment::PairResult>& results, nlohmann::json& pair_list,
+                                const nlohmann::json& parameters, const Heightmap& map, const std::filesystem::path& dir,
+                                double max_tilt) {
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {  // an earlier report's, maybe of other pairs
+    if (entry.path().filename().string().starts_with("spawnable-")) std::filesystem::remove(entry.path());
+  }
+  sim::RoverSimulator simulator(map, rover_parameters(parameters["setup"].get<std::string>()));
+  std::vector<experiment::PairResult> kept;
+  nlohmann::json ids = nlohmann::json::array();
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    experiment::SpawnTilts tilts;
+    try {
+      tilts = experiment::spawn_tilts(simulator, results[k].start, results[k].goal);
+    } catch (const Error& e) {
+      throw Error(store.file(pairs[k]).string() + ": " + e.what() + " (a pair of another map?)");
+    }
+    pair_list[k]["start_tilt_degrees"] = tilts.start;
+    pair_list[k]["goal_tilt_degrees"] = tilts.goal;
+    if (experiment::on_spawnable_ground(tilts, max_tilt)) kept.push_back(results[k]), ids.push_back(pairs[k]);
+  }
+  nlohmann::json report{{"max_tilt_degrees", max_tilt}, {"pairs", ids}};
+  const bool baseline = !parameters["baseline_parameters"].is_null();
+  if (kept.empty()) {
+    report["cnn"] = nullptr;
+    if (baseline) report["geometric"] = report["both_solved"] = nullptr;
+  } else {
+    model_reports(report, kept, baseline, map, dir, "spawnable-", " on spawnable ground (" + std::to_string(kept.size()) + " pairs)");
+  }
+  return report;
+}
+#endif
 
 // Writes experiment.json and the pictures into `dir`, over pairs `pairs` of `store` (all of
 // them, or for a partial report those finished so far, recorded as "finished_pairs"). With
@@ -184,21 +222,10 @@ void write_report(const experiment::PairStore& store, const nlohmann::json& para
   std::filesystem::create_directories(dir);
   model_reports(report, results, baseline, terrain, dir, "", "");
 #ifdef LMP_HAVE_MUJOCO
-  sim::RoverSimulator simulator(terrain, rover_parameters(parameters["setup"].get<std::string>()));
-  std::vector<experiment::PairResult> spawnable;
-  nlohmann::json spawnable_ids = nlohmann::json::array();
-  for (std::size_t k = 0; k < results.size(); ++k) {
-    const auto tilts = experiment::spawn_tilts(simulator, results[k].start, results[k].goal);
-    pair_list[k]["start_tilt_degrees"] = tilts.start;
-    pair_list[k]["goal_tilt_degrees"] = tilts.goal;
-    if (experiment::on_spawnable_ground(tilts, max_tilt)) spawnable.push_back(results[k]), spawnable_ids.push_back(pairs[k]);
-  }
-  nlohmann::json& on_ground = report["on_spawnable_ground"];
-  on_ground = {{"max_tilt_degrees", max_tilt}, {"pairs", spawnable_ids}};
-  if (!spawnable.empty()) {
-    model_reports(on_ground, spawnable, baseline, terrain, dir, "spawnable-",
-                  " on spawnable ground (" + std::to_string(spawnable.size()) + " pairs)");
-  }
+  report["on_spawnable_ground"] = spawnable_report(store, pairs, results, pair_list, parameters, terrain, dir, max_tilt);
+#else
+  report["on_spawnable_ground"] = nullptr;
+  std::cout << "no report on spawnable ground: it needs the rover simulator, and this lmp was built without MuJoCo\n";
 #endif
   report["start_goal_pairs"] = pair_list;
   write_json(dir / "experiment.json", report);
@@ -224,9 +251,10 @@ bool write_report_if_complete(const experiment::PairStore& store, const nlohmann
 // the experiment's: pairs are planned and run whatever it is).
 void spawn_tilt_option(Command& c) {
   c.option("spawn-tilt", "DEG",
-           "report also on the pairs whose ends the rover settles on within DEG of level\n"
-           "(spawnable ground: the paper kept only such pairs)",
-           "20");  // experiment::rover_spawn_max_tilt_degrees
+           "report also on the pairs where the rover, put down at either end, settles within DEG\n"
+           "of level (spawnable ground: the paper kept only such pairs; a report's choice, not the\n"
+           "experiment's; needs MuJoCo)",
+           std::to_string(experiment::rover_spawn_max_tilt_degrees));
 }
 double spawn_tilt_of(const Command& c) {
   const double degrees = c.positive("spawn-tilt");

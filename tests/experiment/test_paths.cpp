@@ -2,7 +2,6 @@
 // Copyright (c) 2026 the lmp authors
 #include <doctest/doctest.h>
 
-#include <algorithm>
 #include <bit>
 #include <cstdlib>
 #include <vector>
@@ -84,7 +83,7 @@ TEST_CASE("path experiment: the sign test against every outcome of n fair coins,
   }
   CHECK(sign_test_p(5, 9) == doctest::Approx(2.0 * (1 + 14 + 91 + 364 + 1001 + 2002) / 16384));
   CHECK(sign_test_p(0, 6) == doctest::Approx(2.0 / 64));
-  CHECK(sign_test_p(400, 500) < 0.01);  // large n, in logs
+  CHECK(sign_test_p(400, 500) == doctest::Approx(9.564441369189461e-4).epsilon(1e-9));  // exact (Python's integers); in logs here
 }
 
 TEST_CASE("path experiment: two models on the pairs both solve, by hand") {
@@ -93,11 +92,10 @@ TEST_CASE("path experiment: two models on the pairs both solve, by hand") {
   const std::vector<PathTrial> geometric{won, lost, lost, unsolved, won, lost};
   const PairedSuccess s = paired_success(cnn, geometric);
   CHECK(s.pairs == 4);  // pairs 0, 1, 2, 5
-  CHECK(s.first == 3);
-  CHECK(s.second == 1);
+  CHECK(s.first_succeeded == 3);
+  CHECK(s.second_succeeded == 1);
   CHECK(s.only_first == 2);
   CHECK(s.only_second == 0);
-  CHECK(s.ahead() == 2);
   CHECK(s.sign_test_p == doctest::Approx(0.5));  // 2 of 2: 2 * 1/4
   CHECK_THROWS_AS((void)paired_success(cnn, std::vector<PathTrial>(2)), lmp::Error);
 }

@@ -99,8 +99,10 @@ TEST_CASE("rover spawn: put down on a plane, it settles at the plane's angle, wh
   CHECK(tilts.start < 0.5);
   CHECK(tilts.goal > 20);
   CHECK_FALSE(lmp::experiment::on_spawnable_ground(tilts));
-  CHECK(lmp::experiment::on_spawnable_ground({tilts.goal, tilts.start}, 90));
-  CHECK_THROWS_AS((void)lmp::experiment::spawn_tilts(sim, {-1, 2}, {3, 2}), lmp::Error);
+  CHECK_FALSE(lmp::experiment::on_spawnable_ground({tilts.goal, tilts.start}));  // the start alone too steep
+  CHECK(lmp::experiment::on_spawnable_ground(tilts, 90));
+  CHECK_THROWS_WITH_AS((void)lmp::experiment::spawn_tilts(sim, {-1, 2}, {3, 2}), doctest::Contains("the pair's start (-1"), lmp::Error);
+  CHECK_THROWS_WITH_AS((void)lmp::experiment::spawn_tilts(sim, {1, 2}, {3, 9}), doctest::Contains("the pair's goal (3"), lmp::Error);
 }
 
 // Path failures should come from the terrain, not from the controller: the line-tracking rover

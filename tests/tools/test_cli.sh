@@ -8,7 +8,7 @@ set -u
 lmp=$1
 lmp_python=${2:-python3}
 part=${3:-both}
-[[ $part == 1 || $part == 2 || $part == both ]] || { echo "test_cli.sh: the part must be 1 or 2, got '$part'" >&2; exit 2; }
+[[ $part == 1 || $part == 2 || $part == both ]] || { echo "test_cli.sh: the part must be 1, 2 or both, got '$part'" >&2; exit 2; }
 models=$(cd "$(dirname "$0")/../../models" && pwd)
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
@@ -288,17 +288,21 @@ assert ground["cnn"]["paths"] == [r["cnn"]["paths"][i] for i in kept]
 assert ground["cnn"]["solved"] == sum(r["cnn"]["paths"][i]["solved"] for i in kept)
 assert os.path.getsize(f"{root}/spawnable-paths.png") > 0
 PY
-# A stricter rule over the same pairs: a report's choice (merge writes it again), which leaves
-# out pairs here; the pairs themselves stay.
+# A stricter rule over the same pairs, a report's choice (merge writes the report again; the
+# pairs stay): 13 degrees leaves out one pair for its start alone and one for its goal alone
+# (their tilts: 14.4 and 11.9, 0.3 and 18.2).
 cp -r "$dir/e4" "$dir/e4t"
-expect_success "merge --spawn-tilt 10" "$lmp" experiment merge --out "$dir/e4t" --spawn-tilt 10
-"$lmp_python" - "$dir/e4t" <<'PY' && ok || bad "merge --spawn-tilt: the pairs within 10 degrees"
+expect_success "merge --spawn-tilt 13" "$lmp" experiment merge --out "$dir/e4t" --spawn-tilt 13
+"$lmp_python" - "$dir/e4" "$dir/e4t" <<'PY' && ok || bad "merge --spawn-tilt: the pairs within 13 degrees"
 import json, sys
-r = json.load(open(f"{sys.argv[1]}/experiment.json"))
-ground, pairs = r["on_spawnable_ground"], r["start_goal_pairs"]
-kept = [i for i, p in enumerate(pairs) if max(p["start_tilt_degrees"], p["goal_tilt_degrees"]) <= 10]
-assert ground["max_tilt_degrees"] == 10 and ground["pairs"] == kept and 0 < len(kept) < len(pairs), (ground["pairs"], pairs)
-assert ground["cnn"]["solved"] == sum(r["cnn"]["paths"][i]["solved"] for i in kept)
+loose, strict = (json.load(open(f"{d}/experiment.json")) for d in sys.argv[1:])
+ground, pairs = strict["on_spawnable_ground"], strict["start_goal_pairs"]
+assert any(p["start_tilt_degrees"] > 13 >= p["goal_tilt_degrees"] for p in pairs), pairs
+assert any(p["goal_tilt_degrees"] > 13 >= p["start_tilt_degrees"] for p in pairs), pairs
+kept = [i for i, p in enumerate(pairs) if max(p["start_tilt_degrees"], p["goal_tilt_degrees"]) <= 13]
+assert ground["max_tilt_degrees"] == 13 and ground["pairs"] == kept and kept, (ground["pairs"], pairs)
+assert set(kept) < set(loose["on_spawnable_ground"]["pairs"])
+assert ground["cnn"]["paths"] == [strict["cnn"]["paths"][i] for i in kept]
 PY
 cmp -s "$dir/e4/pairs/pair-000000.json" "$dir/e4t/pairs/pair-000000.json" && ok || bad "merge --spawn-tilt left the pairs as they were"
 for tilt in 0 91 nan; do
@@ -307,7 +311,7 @@ done
 expect_error "experiment: --spawn-tilt out of range" "--spawn-tilt must be in (0, 90] degrees, got 95" experiment4 --spawn-tilt 95 --out "$dir/e4x"
 "$lmp" "${experiment_options[@]}" --pairs 4 --threads 1 --out "$dir/e4k" >/dev/null 2>&1 &
 victim=$!
-for _ in $(seq 600); do [[ -e "$dir/e4k/pairs/pair-000000.json" ]] && break; sleep 0.1; done
+for _ in $(seq 3000); do [[ -e "$dir/e4k/pairs/pair-000000.json" ]] && break; sleep 0.1; done  # <= 5 min (sanitizers, the other part beside)
 kill -9 "$victim" 2>/dev/null; wait "$victim" 2>/dev/null
 finished=$(find "$dir/e4k/pairs" -name 'pair-*.json' | wc -l)
 [[ $finished -ge 1 && $finished -lt 4 && ! -e "$dir/e4k/experiment.json" ]] && ok ||
@@ -400,6 +404,8 @@ expect_success "experiment with the baseline" experiment --baseline "$dir/geo.js
 "$lmp_python" - "$dir/exp/experiment.json" <<'PY' && ok || bad "experiment: the two models on the pairs both solve"
 import json, sys
 r = json.load(open(sys.argv[1]))
+ground = r["on_spawnable_ground"]
+assert ground["pairs"] == [] or ground["geometric"]["paths"] == [r["geometric"]["paths"][i] for i in ground["pairs"]]
 both, runs = r["both_solved"], list(zip(r["cnn"]["paths"], r["geometric"]["paths"]))
 runs = [(c["run"]["success"], g["run"]["success"]) for c, g in runs if c["solved"] and g["solved"]]
 assert both["pairs"] == len(runs) and both["cnn_succeeded"] == sum(c for c, _ in runs), (both, runs)
@@ -514,7 +520,7 @@ PY
 rm -f "$dir"/m4.safetensors*
 "$lmp" train --data "$dir/ds1" --batch 32 --seed 3 --epochs 4 --patience 9 --out "$dir/m4.safetensors" >/dev/null 2>&1 &
 pid=$!  # lmp itself, not a shell function's subshell, so that the kill reaches it
-for _ in $(seq 1200); do [[ -f "$dir/m4.safetensors.checkpoint" ]] && break; sleep 0.05; done
+for _ in $(seq 6000); do [[ -f "$dir/m4.safetensors.checkpoint" ]] && break; sleep 0.05; done  # <= 5 min
 kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
 ! kill -0 "$pid" 2>/dev/null && [[ -f "$dir/m4.safetensors.checkpoint" && ! -f "$dir/m4.safetensors" ]] && ok ||
   bad "train: killed after a checkpoint, before the model"

@@ -18,10 +18,11 @@ namespace lmp::experiment {
 inline double sign_test_p(std::size_t a, std::size_t b) {
   const std::size_t n = a + b, k = std::min(a, b);
   if (2 * k == n) return 1;
-  double tail = 0;  // P(X <= k) for X ~ Binomial(n, 1/2), term by term in logs: n may be large
+  // P(X <= k) for X ~ Binomial(n, 1/2), term by term in logs: n may be large.
+  const double log_n_factorial_over_2n = std::lgamma(double(n) + 1) - double(n) * std::log(2.0);
+  double tail = 0;
   for (std::size_t i = 0; i <= k; ++i) {
-    tail += std::exp(std::lgamma(double(n) + 1) - std::lgamma(double(i) + 1) - std::lgamma(double(n - i) + 1) -
-                     double(n) * std::log(2.0));
+    tail += std::exp(log_n_factorial_over_2n - std::lgamma(double(i) + 1) - std::lgamma(double(n - i) + 1));
   }
   return std::min(1.0, 2 * tail);
 }
@@ -29,12 +30,10 @@ inline double sign_test_p(std::size_t a, std::size_t b) {
 /// Two models' executed success over the pairs both solve, trial k of each on the same pair:
 /// the rover issue's "ahead on executed success", and how far chance explains the difference.
 struct PairedSuccess {
-  std::size_t pairs = 0;                     ///< solved by both
-  std::size_t first = 0, second = 0;         ///< of those, the runs that succeeded
-  std::size_t only_first = 0, only_second = 0;  ///< pairs where one model's run alone succeeded
-  double sign_test_p = 1;                    ///< of only_first against only_second
-
-  [[nodiscard]] long ahead() const { return long(first) - long(second); }
+  std::size_t pairs = 0;                                ///< solved by both
+  std::size_t first_succeeded = 0, second_succeeded = 0;  ///< of those, the runs that succeeded
+  std::size_t only_first = 0, only_second = 0;            ///< pairs where one model's run alone succeeded
+  double sign_test_p = 1;                               ///< of only_first against only_second
 };
 
 /// \throws lmp::Error unless both models have a trial for every pair.
@@ -48,7 +47,7 @@ inline PairedSuccess paired_success(std::span<const PathTrial> first, std::span<
     if (!first[k].solved || !second[k].solved) continue;
     const bool a = first[k].run.success(), b = second[k].run.success();
     ++s.pairs;
-    s.first += a, s.second += b;
+    s.first_succeeded += a, s.second_succeeded += b;
     s.only_first += a && !b, s.only_second += b && !a;
   }
   s.sign_test_p = experiment::sign_test_p(s.only_first, s.only_second);

@@ -63,6 +63,13 @@ inline Mask restricted(Mask mask, const Image& image, const std::string& name) {
   return mask;
 }
 
+/// The paper kept only the start/goal pairs where its robot could be spawned (Guzzi et al.
+/// 2020, Sec. V-A: the green areas of Fig. 8). The rover's counterpart (experiment/spawn.hpp):
+/// put down there, it settles within this many degrees of level. 20 degrees is the side slope
+/// the rover still drives along (it does at 20-25, rolls at 40-50); a rover put down on the rim
+/// of a hole leans further, into it.
+inline constexpr int rover_spawn_max_tilt_degrees = 20;
+
 /// The heading the rover starts a pair with: facing the goal.
 inline double start_heading(const Eigen::Vector2d& start, const Eigen::Vector2d& goal) {
   return std::atan2(goal.y() - start.y(), goal.x() - start.x());

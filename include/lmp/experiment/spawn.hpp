@@ -7,34 +7,32 @@
 
 #include <Eigen/Core>
 #include <numbers>
+#include <string>
 
+#include <lmp/error.hpp>
 #include <lmp/experiment/pairs.hpp>
 #include <lmp/sim/rover.hpp>
 
 namespace lmp::experiment {
 
-/// The paper kept only the start/goal pairs where its robot could be spawned (Guzzi et al.
-/// 2020, Sec. V-A: the green areas of Fig. 8). The rover's counterpart: put down there, it
-/// settles within this many degrees of level. 20 degrees is the side slope the rover still
-/// drives along (it does at 20-25, rolls at 40-50); a rover put down on the rim of a hole leans
-/// further, into it.
-inline constexpr double rover_spawn_max_tilt_degrees = 20;
-
 /// How far from level (degrees) the rover settles at a pair's start and at its goal, facing
-/// the goal from the start at both (the experiment's start heading).
+/// the goal from the start at both (the experiment's start heading; without the trials' start
+/// noise, so that the tilts belong to the pair).
 struct SpawnTilts {
   double start = 0, goal = 0;
 };
 
-/// \throws lmp::Error if the start or the goal lies off the simulator's map.
+/// \throws lmp::Error naming the end that lies off the simulator's map.
 inline SpawnTilts spawn_tilts(sim::RoverSimulator& simulator, const Eigen::Vector2d& start, const Eigen::Vector2d& goal) {
   const double heading = start_heading(start, goal);
-  const auto tilt_at = [&](const Eigen::Vector2d& p) {
+  const auto tilt_at = [&](const Eigen::Vector2d& p, const std::string& end) {
+    if (!simulator.map().contains(p.x(), p.y())) {
+      throw Error("spawn: the pair's " + end + " (" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ") lies off the map");
+    }
     (void)simulator.settle({p.x(), p.y(), heading});
     return simulator.tilt() * 180 / std::numbers::pi;
   };
-  const double at_start = tilt_at(start);
-  return {at_start, tilt_at(goal)};
+  return {tilt_at(start, "start"), tilt_at(goal, "goal")};
 }
 
 /// Whether a pair lies on spawnable ground: the rover settles within `max_tilt_degrees` of

@@ -190,6 +190,8 @@ class RoverSimulator {
   }
   /// The z component of the chassis' up axis (1 upright, 0 on its side).
   [[nodiscard]] double up_z() const { return data_->xmat[9 * chassis_ + 8]; }
+  /// The map it drives on.
+  [[nodiscard]] const Heightmap& map() const { return map_; }
   /// The angle between the chassis' up axis and the vertical (radians).
   [[nodiscard]] double tilt() const { return std::acos(std::clamp(up_z(), -1.0, 1.0)); }
 
