@@ -202,7 +202,7 @@ struct PathPictures {
 };
 
 inline PathPictures path_pictures(const PathReport& r, const std::vector<PathTrial>& trials, const Heightmap& map) {
-  PathPictures out{calibration_picture(r.sub_path_calibration), std::nullopt, {}};
+  PathPictures out{calibration_picture(r.sub_path_calibration, "SUB-PATHS"), std::nullopt, {}};
   if (!r.sub_duration.empty()) {
     out.durations = regression_picture(r.sub_predicted_duration, r.sub_duration, 3.0, "SUB-PATH DURATION (S)");
   }

@@ -44,8 +44,9 @@ inline Image roc_picture(const std::vector<double>& scores, const std::vector<bo
 }
 
 /// Predicted against observed success per calibration bin (dots sized by count, the diagonal
-/// is perfect calibration), with the bins' counts as bars along the bottom.
-inline Image calibration_picture(const std::vector<CalibrationBin>& table) {
+/// is perfect calibration), with the bins' counts of `counted` (motions, sub-paths) as bars
+/// along the bottom.
+inline Image calibration_picture(const std::vector<CalibrationBin>& table, const std::string& counted = "MOTIONS") {
   Chart chart(520, 520, 0, 1, 0, 1);
   chart.axes("CALIBRATION  ECE " + detail::with_digits(expected_calibration_error(table), 3), "PREDICTED SUCCESS",
              "OBSERVED", 0.2, 0.2);
@@ -61,7 +62,7 @@ inline Image calibration_picture(const std::vector<CalibrationBin>& table) {
   for (const auto& b : table) {
     if (b.count) chart.point(b.mean_predicted, b.observed, 2.5 + 3 * std::log10(double(b.count)) / 2, {0.85, 0.3, 0.1});
   }
-  chart.text(chart.px(0.02), chart.py(0.23), "BARS: MOTIONS PER BIN (LOG)", {0.3, 0.3, 0.5});
+  chart.text(chart.px(0.02), chart.py(0.23), "BARS: " + counted + " PER BIN (LOG)", {0.3, 0.3, 0.5});
   return chart.image();
 }
 
