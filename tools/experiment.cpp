@@ -275,7 +275,8 @@ Command experiment_command() {
             "Each finished pair is kept in OUT/pairs: an interrupted run resumes where it stopped\n"
             "(run it again with the same options), and shards (--shard i/n, e.g. one per machine\n"
             "under GNU parallel or a Slurm array) run their pairs into the same directory or into\n"
-            "their own, merged by lmp experiment merge.");
+            "their own, merged by lmp experiment merge. Run again with more --pairs to add pairs to an\n"
+            "experiment: the first ones are the same whatever the count.");
   c.required("setup", "rover|rover-se2", "the rover with its start heading fixed, or arriving with its heading of travel")
       .required("map", "FILE.{png,npy}", "heightmap")
       .required("resolution", "M", "metres per cell of the heightmap")

@@ -73,6 +73,24 @@ TEST_CASE("pair store: a directory of another experiment is refused, naming what
   CHECK_THROWS_WITH_AS(PairStore::read_parameters(dir.path / "none"), doctest::Contains("no parameters.json"), Error);
 }
 
+TEST_CASE("pair store: an experiment grows to more pairs, keeping its finished ones; it does not shrink") {
+  std::mt19937 g(3);
+  TempDir dir;
+  const PairStore first(dir.path, {{"seed", 3}, {"pairs", 2}});
+  const PairResult r{{1, 2}, {3, 4}, {{"cnn", random_trial(g)}}};
+  first.save(1, r, sim::failure_names);
+  const PairStore grown(dir.path, {{"seed", 3}, {"pairs", 5}});
+  CHECK(PairStore::read_parameters(dir.path) == nlohmann::json{{"seed", 3}, {"pairs", 5}});
+  CHECK(grown.missing(5) == std::vector<std::size_t>{0, 2, 3, 4});
+  CHECK(report_json(analyse({grown.load(1, sim::failure_names)->trials.at("cnn")}), {r.trials.at("cnn")}, sim::failure_names) ==
+        report_json(analyse({r.trials.at("cnn")}), {r.trials.at("cnn")}, sim::failure_names));
+  CHECK_THROWS_WITH_AS(PairStore(dir.path, {{"seed", 3}, {"pairs", 4}}),
+                       doctest::Contains("holds an experiment of 5 pairs, more than the 4 asked for"), Error);
+  // Growing with another parameter is another experiment: the message names that one.
+  CHECK_THROWS_WITH_AS(PairStore(dir.path, {{"seed", 4}, {"pairs", 9}}), doctest::Contains("\"seed\": 3 there, 4 here"), Error);
+  CHECK(PairStore::read_parameters(dir.path)["pairs"] == 5);
+}
+
 TEST_CASE("pair results: malformed ones are named") {
   const auto error_of = [](const std::string& text) {
     try {

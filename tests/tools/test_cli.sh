@@ -319,6 +319,13 @@ finished=$(find "$dir/e4k/pairs" -name 'pair-*.json' | wc -l)
 expect_success "experiment: the killed run resumes" experiment4 --out "$dir/e4k"
 grep -q "resuming: $finished pairs" "$dir/out" && ok || bad "experiment: the resumed run says what it kept ($(cat "$dir/out"))"
 cmp -s "$dir/e4/experiment.json" "$dir/e4k/experiment.json" && ok || bad "experiment: a resumed run reports what an uninterrupted one does"
+# Grown: a 2-pair experiment run again with 4 pairs keeps its 2 and reports as a 4-pair run.
+expect_success "experiment: 2 pairs, to grow" experiment --threads 1 --out "$dir/e4g"
+expect_success "experiment: grown to 4 pairs" experiment4 --out "$dir/e4g"
+grep -q "resuming: 2 pairs" "$dir/out" && cmp -s "$dir/e4/experiment.json" "$dir/e4g/experiment.json" && ok ||
+  bad "experiment: grown from 2 to 4 pairs, the report of a 4-pair run ($(cat "$dir/out"))"
+expect_error "experiment: fewer pairs than it holds" "holds an experiment of 4 pairs, more than the 3 asked for" \
+  experiment --pairs 3 --threads 1 --out "$dir/e4g"
 expect_success "experiment: shard 0/2" experiment4 --shard 0/2 --out "$dir/e4s0"
 grep -q "2 of 4 pairs finished" "$dir/out" && [[ ! -e "$dir/e4s0/experiment.json" ]] && ok || bad "experiment: a shard alone writes no report ($(cat "$dir/out"))"
 # While an experiment runs, --partial reports on its finished pairs: the counts are those of the

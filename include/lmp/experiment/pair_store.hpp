@@ -22,12 +22,16 @@ namespace lmp::experiment {
 /// `parameters.json`, the experiment's definition. A pair's file appears whole (written, then
 /// renamed) once all its trials are done, so a run killed at any moment loses only the pairs it
 /// was working on; runs and shards with the same parameters share the directory, and one with
-/// other parameters is refused rather than mixed in.
+/// other parameters is refused rather than mixed in. An experiment may grow: a run asking for
+/// more `"pairs"`, its other parameters the same, raises the count and keeps the pairs finished
+/// (the caller makes pair k independent of the count, as lmp experiment paths does: its pairs
+/// are drawn one after another, and each pair's seeds depend on k alone).
 class PairStore {
  public:
-  /// Opens `dir`, creating it and its parameters.json if it has none.
+  /// Opens `dir`, creating it and its parameters.json if it has none, or raising its pair count
+  /// to `parameters`'s.
   /// \throws lmp::Error if `dir` holds an experiment with other parameters, naming the first
-  /// that differs.
+  /// that differs, or with more pairs than `parameters` asks for.
   PairStore(std::filesystem::path dir, const nlohmann::json& parameters) : dir_(std::move(dir)) {
     std::filesystem::create_directories(dir_);
     const auto file = dir_ / "parameters.json";
@@ -37,10 +41,19 @@ class PairStore {
     }
     const nlohmann::json stored = read_parameters(dir_);
     if (stored == parameters) return;
+    const nlohmann::json grown = with_pairs_of(stored, parameters);
+    if (grown == parameters) {
+      if (parameters["pairs"].get<std::size_t>() < stored["pairs"].get<std::size_t>()) {
+        throw Error(dir_.string() + " holds an experiment of " + stored["pairs"].dump() + " pairs, more than the " +
+                    parameters["pairs"].dump() + " asked for: ask for at least " + stored["pairs"].dump());
+      }
+      lmp::detail::write_file_atomically(file, parameters.dump(1) + "\n");
+      return;
+    }
     std::string differs = "the parameters";
-    for (const auto& [key, value] : parameters.items()) {
-      if (!stored.contains(key) || stored[key] != value) {
-        differs = "\"" + key + "\": " + (stored.contains(key) ? stored[key].dump() : "none") + " there, " + value.dump() + " here";
+    for (const auto& [key, value] : parameters.items()) {  // not the pair count, which may grow
+      if (!grown.contains(key) || grown[key] != value) {
+        differs = "\"" + key + "\": " + (grown.contains(key) ? grown[key].dump() : "none") + " there, " + value.dump() + " here";
         break;
       }
     }
@@ -97,6 +110,15 @@ class PairStore {
   [[nodiscard]] std::vector<std::size_t> missing(std::size_t count) const { return finished(count, false); }
 
  private:
+  /// `stored` with the pair count of `asked`, if both have one (a whole number, >= 0).
+  static nlohmann::json with_pairs_of(nlohmann::json stored, const nlohmann::json& asked) {
+    const auto count = [](const nlohmann::json& j) {
+      return j.contains("pairs") && (j["pairs"].is_number_unsigned() || (j["pairs"].is_number_integer() && j["pairs"] >= 0));
+    };
+    if (count(stored) && count(asked)) stored["pairs"] = asked["pairs"];
+    return stored;
+  }
+
   std::filesystem::path dir_;
 };
 
