@@ -163,8 +163,8 @@ void model_reports(nlohmann::json& report, const std::vector<experiment::PairRes
 
 #ifdef LMP_HAVE_MUJOCO
 // experiment.json's "on_spawnable_ground": the reports over the pairs `pairs` of `store` (their
-// `results`) whose ends the rover settles on within `max_tilt` degrees of level, the paper's
-// rule (experiment::on_spawnable_ground); each pair's tilts go into `pair_list`.
+// `results`) whose ends the rover settles on within `max_tilt` degrees of level, our stand-in
+// for the paper's rule (experiment::on_spawnable_ground); each pair's tilts go into `pair_list`.
 nlohmann::json spawnable_report(const experiment::PairStore& store, std::span<const std::size_t> pairs,
                                 const std::vector<experiment::PairResult>& results, nlohmann::json& pair_list,
                                 const nlohmann::json& parameters, const Heightmap& map, const std::filesystem::path& dir,
@@ -200,7 +200,7 @@ nlohmann::json spawnable_report(const experiment::PairStore& store, std::span<co
 
 // Writes experiment.json and the pictures into `dir`, over pairs `pairs` of `store` (all of
 // them, or for a partial report those finished so far, recorded as "finished_pairs"). With
-// MuJoCo, the report also holds the same figures over the pairs on spawnable ground (the
+// MuJoCo, the report also holds the same figures over the pairs on spawnable ground (after the
 // paper's rule; experiment::on_spawnable_ground with `max_tilt` degrees) under "on_spawnable_ground".
 // `map` is the experiment's map if the caller has it read already, else it is read from the parameters.
 void write_report(const experiment::PairStore& store, const nlohmann::json& parameters, std::span<const std::size_t> pairs,
