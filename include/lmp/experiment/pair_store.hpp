@@ -113,7 +113,7 @@ class PairStore {
   /// `stored` with the pair count of `asked`, if both have one (a whole number, >= 0).
   static nlohmann::json with_pairs_of(nlohmann::json stored, const nlohmann::json& asked) {
     const auto count = [](const nlohmann::json& j) {
-      return j.contains("pairs") && (j["pairs"].is_number_unsigned() || (j["pairs"].is_number_integer() && j["pairs"] >= 0));
+      return j.contains("pairs") && j["pairs"].is_number_integer() && j["pairs"] >= 0;  // integer: signed or unsigned
     };
     if (count(stored) && count(asked)) stored["pairs"] = asked["pairs"];
     return stored;
