@@ -91,11 +91,11 @@ namespace {
 // (the vector path) and across its border (the clamped scalar path), on random cell heights of
 // up to 1 m at 2 cm, the steepest a map can be, so that a wrong cell or weight shows.
 template <int Size>
-void check_fastest_against_scalar(const lmp::Heightmap& map, lmp::Rng& rng) {
+void check_fastest_against_scalar(const lmp::Heightmap& map, lmp::Rng& rng, double min_res, double max_res) {
   const Eigen::Vector2d lo = map.origin(), hi = map.origin() + map.extent();
   int inside = 0;  // patches wholly on the map, which the vector path samples
   for (int trial = 0; trial < 60; ++trial) {
-    const double heading = lmp::uniform(rng, -4, 4), res = lmp::uniform(rng, 0.005, 0.03);
+    const double heading = lmp::uniform(rng, -4, 4), res = lmp::uniform(rng, min_res, max_res);
     // Two in three patches drawn wholly on the map where they fit, the others anywhere.
     const double margin = trial % 3 != 0 ? 0.75 * Size * res : -0.3;
     const bool fits = 2 * margin < std::min(map.extent().x(), map.extent().y());
@@ -107,8 +107,10 @@ void check_fastest_against_scalar(const lmp::Heightmap& map, lmp::Rng& rng) {
     CAPTURE(trial);
     const auto fast = lmp::extract_patch<Size>(map, centre, heading, geometry);
     const auto scalar = lmp::extract_patch<Size>(map, centre, heading, geometry, lmp::PatchKernel::scalar);
-    // Bit for bit: both round every step alike (the tests build without FMA contraction).
-    CHECK((fast.array() == scalar.array()).all());
+    // The blocks' float coordinates move a pixel by up to ~3e-7 cells: on these 1 m steps,
+    // under 1e-6 (the rows kernel alone, at coarser patches, is bit for bit).
+    CHECK((fast - scalar).cwiseAbs().maxCoeff() <= 1e-6f);
+    if (res / map.resolution() > lmp::detail::patch_block_max_scale) CHECK((fast.array() == scalar.array()).all());
     const auto oracle = lmp::test::oracle_patch(map, centre, heading, Size, res, geometry.subtract_centre_height);
     double worst = 0;
     for (int k = 0; k < Size * Size; ++k) worst = std::max(worst, std::abs(double(fast.data()[k]) - oracle[std::size_t(k)]));
@@ -124,10 +126,16 @@ TEST_CASE("patch: the fastest kernel (AVX-512 where the CPU has it) equals the s
   MESSAGE("AVX-512 patch rows: " << kernel);
   const lmp::Heightmap map(random_array(250, 190, 7), 0.02, {-1.0, 2.0});
   lmp::Rng rng(11);
-  check_fastest_against_scalar<100>(map, rng);
-  check_fastest_against_scalar<80>(map, rng);
-  check_fastest_against_scalar<13>(map, rng);  // one vector of 8 and a scalar tail of 5
-  check_fastest_against_scalar<5>(map, rng);   // a tail only
+  // Patches up to 1.4 map cells per pixel: blocks of 4 x 4, the rest by rows.
+  check_fastest_against_scalar<100>(map, rng, 0.005, 0.028);
+  check_fastest_against_scalar<80>(map, rng, 0.005, 0.028);
+  check_fastest_against_scalar<13>(map, rng, 0.005, 0.028);  // 3 x 3 blocks, a row and a column by rows
+  check_fastest_against_scalar<5>(map, rng, 0.005, 0.028);   // 1 block, a row and a column by rows
+  check_fastest_against_scalar<3>(map, rng, 0.005, 0.028);   // no block
+  // Coarser patches: rows alone, on a map large enough for them.
+  const lmp::Heightmap large(random_array(420, 410, 8), 0.02, {0.5, -1.0});
+  check_fastest_against_scalar<100>(large, rng, 0.0285, 0.04);
+  check_fastest_against_scalar<13>(large, rng, 0.0285, 0.2);
 }
 
 TEST_CASE("patch: a landmark appears ahead, left, right or behind as the robot turns") {

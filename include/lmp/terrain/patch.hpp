@@ -8,6 +8,7 @@
 
 #include <lmp/error.hpp>
 #include <lmp/terrain/heightmap.hpp>
+#include <lmp/terrain/patch_block_avx512.hpp>
 #include <lmp/terrain/patch_row_avx512.hpp>
 
 namespace lmp {
@@ -24,7 +25,8 @@ struct PatchGeometry {
 };
 
 /// Which code samples a patch's interior: the fastest this CPU runs (AVX-512 where it has it)
-/// or the scalar reference, which the tests compare it with. Both give the same heights.
+/// or the scalar reference, which the tests compare it with. They agree within 1e-6 m on maps
+/// whose neighbouring cells differ by up to 2 m (see patch_block_avx512.hpp).
 enum class PatchKernel { fastest, scalar };
 
 /// Fills `out` with the robot-centred patch for the pose (position, heading).
@@ -59,38 +61,68 @@ void extract_patch(const Heightmap& map, const Eigen::Vector2d& position, double
     const double ahead = half - 1 - i;
     return detail::PatchRow{u0 + ahead * fu, v0 + ahead * fv, nu, nv};
   };
-  // The pixels are an affine image of a square: if its corners need no clamping, none does.
-  // The vector path also keeps 1e-6 cells inside, so that a compiler fusing the scalar corner
-  // arithmetic differently (one rounding less) cannot send it a pixel on the last row.
-  bool interior = true, well_inside = true;
-  for (const int i : {0, Size - 1}) {
-    for (const double step : {double(-half), double(Size - 1 - half)}) {
-      const detail::PatchRow r = row(i);
-      const double u = r.u + step * r.du, v = r.v + step * r.dv;
-      interior = interior && map.grid_interior(u, v);
-      well_inside = well_inside && map.grid_interior(u - 1e-6, v - 1e-6) && map.grid_interior(u + 1e-6, v + 1e-6);
+  const auto pixel_grid = [&](int i, int j) {  // pixel (i, j) in grid units, in the rows' order
+    const detail::PatchRow r = row(i);
+    const double step = j - half;
+    return Eigen::Vector2d(r.u + step * r.du, r.v + step * r.dv);
+  };
+  // The pixels are an affine image of a square: if a rectangle's corners need no clamping,
+  // none of its pixels does. `margin` cells further in guard the vector paths against a
+  // compiler fusing this corner arithmetic differently (one rounding less).
+  const auto corners_interior = [&](int i0, int i1, int j0, int j1, double margin) {
+    for (const int i : {i0, i1}) {
+      for (const int j : {j0, j1}) {
+        const Eigen::Vector2d g = pixel_grid(i, j);
+        if (!map.grid_interior(g.x() - margin, g.y() - margin) || !map.grid_interior(g.x() + margin, g.y() + margin)) return false;
+      }
     }
-  }
+    return true;
+  };
+  const bool interior = corners_interior(0, Size - 1, 0, Size - 1, 0);
+  const auto clamped = [&](int i, int j) {
+    const Eigen::Vector2d g = pixel_grid(i, j);
+    out(i, j) = map.sample_grid(g.x(), g.y()) - centre;
+  };
 #if LMP_X86_PATCH_AVX512
-  if (well_inside && kernel == PatchKernel::fastest && detail::cpu_has_avx512() &&
-      map.rows() * map.cols() < (Eigen::Index(1) << 31)) {
-    for (int i = 0; i < Size; ++i) detail::sample_row_interior_avx512(map, row(i), -half, Size, centre, out.data() + i * Size);
+  if (kernel == PatchKernel::fastest && detail::cpu_has_avx512() && map.rows() * map.cols() < (Eigen::Index(1) << 31)) {
+    const bool well_inside = corners_interior(0, Size - 1, 0, Size - 1, 1e-6);
+    // Blocks of 4 x 4 where the patch is no coarser than 1.4 map cells (on a patch across the
+    // map's edge, those wholly inside), rows for the rest, the scalar path across the edge.
+    const int blocks = scale <= detail::patch_block_max_scale && map.rows() >= 8 && map.cols() >= 8 ? Size / 4 : 0;
+    if (blocks > 0) {
+      const detail::PatchBlockLanes lanes(fu, fv, nu, nv);
+      for (int i = 0; i < 4 * blocks; i += 4) {
+        for (int j = 0; j < 4 * blocks; j += 4) {
+          if (well_inside || corners_interior(i, i + 3, j, j + 3, 1e-6)) {
+            const Eigen::Vector2d g = pixel_grid(i, j);  // the block's first pixel
+            detail::sample_block_interior_avx512(map, lanes, g.x(), g.y(), centre, Size, out.data() + i * Size + j);
+          } else {
+            for (int k = 0; k < 16; ++k) clamped(i + k / 4, j + k % 4);
+          }
+        }
+      }
+    }
+    for (int i = 0; i < Size; ++i) {
+      const int done = i < 4 * blocks ? 4 * blocks : 0;  // pixels of row i the blocks filled
+      if (done == Size) continue;
+      if (well_inside) {
+        detail::sample_row_interior_avx512(map, row(i), done - half, Size - done, centre, out.data() + i * Size + done);
+      } else {
+        for (int j = done; j < Size; ++j) clamped(i, j);
+      }
+    }
     return;
   }
 #endif
-  const auto fill = [&](auto sample) {
-    for (int i = 0; i < Size; ++i) {
-      const detail::PatchRow r = row(i);
-      for (int j = 0; j < Size; ++j) {
-        const double step = j - half;
-        out(i, j) = sample(r.u + step * r.du, r.v + step * r.dv) - centre;
+  for (int i = 0; i < Size; ++i) {
+    for (int j = 0; j < Size; ++j) {
+      if (interior) {
+        const Eigen::Vector2d g = pixel_grid(i, j);
+        out(i, j) = map.sample_grid_interior(g.x(), g.y()) - centre;
+      } else {
+        clamped(i, j);
       }
     }
-  };
-  if (interior) {
-    fill([&](double u, double v) { return map.sample_grid_interior(u, v); });
-  } else {
-    fill([&](double u, double v) { return map.sample_grid(u, v); });
   }
 }
 
