@@ -107,7 +107,7 @@ void check_fastest_against_scalar(const lmp::Heightmap& map, lmp::Rng& rng, doub
     CAPTURE(trial);
     const auto fast = lmp::extract_patch<Size>(map, centre, heading, geometry);
     const auto scalar = lmp::extract_patch<Size>(map, centre, heading, geometry, lmp::PatchKernel::scalar);
-    // The blocks' float coordinates move a pixel by up to ~3e-7 cells: on these 1 m steps,
+    // The blocks' float coordinates move a pixel by up to ~3e-7 cells: on steps of up to 2 m,
     // under 1e-6 (the rows kernel alone, at coarser patches, is bit for bit).
     CHECK((fast - scalar).cwiseAbs().maxCoeff() <= 1e-6f);
     if (res / map.resolution() > lmp::detail::patch_block_max_scale) CHECK((fast.array() == scalar.array()).all());
@@ -132,6 +132,9 @@ TEST_CASE("patch: the fastest kernel (AVX-512 where the CPU has it) equals the s
   check_fastest_against_scalar<13>(map, rng, 0.005, 0.028);  // 3 x 3 blocks, a row and a column by rows
   check_fastest_against_scalar<5>(map, rng, 0.005, 0.028);   // 1 block, a row and a column by rows
   check_fastest_against_scalar<3>(map, rng, 0.005, 0.028);   // no block
+  // The steepest map the 1e-6 promise covers: steps of up to 2 m between neighbouring cells.
+  const lmp::Heightmap steep(lmp::HeightArray(2 * random_array(250, 190, 9)), 0.02, {0.0, 0.0});
+  check_fastest_against_scalar<100>(steep, rng, 0.005, 0.028);
   // Coarser patches: rows alone, on a map large enough for them.
   const lmp::Heightmap large(random_array(420, 410, 8), 0.02, {0.5, -1.0});
   check_fastest_against_scalar<100>(large, rng, 0.0285, 0.04);
