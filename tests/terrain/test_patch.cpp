@@ -88,8 +88,8 @@ TEST_CASE("patch: equals an independent brute-force formula, also across the map
 namespace {
 
 // The fastest kernel against the scalar reference, on poses whose patches lie inside the map
-// (the vector path) and across its border (the clamped scalar path), on random cell heights of
-// up to 1 m at 2 cm, the steepest a map can be, so that a wrong cell or weight shows.
+// (the vector paths) and across its border (blocks wholly inside, the clamped scalar path for
+// the rest), on random cell heights at 2 cm, so that a wrong cell or weight shows.
 template <int Size>
 void check_fastest_against_scalar(const lmp::Heightmap& map, lmp::Rng& rng, double min_res, double max_res) {
   const Eigen::Vector2d lo = map.origin(), hi = map.origin() + map.extent();
