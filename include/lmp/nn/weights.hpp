@@ -65,7 +65,8 @@ std::string motion_scale_text(const Motion& scale) {
   for (Eigen::Index k = 0; k < scale.size(); ++k) {
     char b[32];
     const auto [end, ec] = std::to_chars(b, b + sizeof b, scale[k]);
-    text += (k ? "," : "") + std::string(b, end);
+    if (k) text += ',';
+    text.append(b, end);
   }
   return text;
 }
