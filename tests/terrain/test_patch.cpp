@@ -89,7 +89,7 @@ namespace {
 
 // The fastest kernel against the scalar reference, on poses whose patches lie inside the map
 // (the vector paths) and across its border (blocks wholly inside, the clamped scalar path for
-// the rest), on random cell heights at 2 cm, so that a wrong cell or weight shows.
+// the rest), on random heights in cells of 2 cm, so that a wrong cell or weight shows.
 template <int Size>
 void check_fastest_against_scalar(const lmp::Heightmap& map, lmp::Rng& rng, double min_res, double max_res) {
   const Eigen::Vector2d lo = map.origin(), hi = map.origin() + map.extent();
@@ -107,14 +107,12 @@ void check_fastest_against_scalar(const lmp::Heightmap& map, lmp::Rng& rng, doub
     CAPTURE(trial);
     const auto fast = lmp::extract_patch<Size>(map, centre, heading, geometry);
     const auto scalar = lmp::extract_patch<Size>(map, centre, heading, geometry, lmp::PatchKernel::scalar);
-    // The blocks' float coordinates move a pixel by up to ~3e-7 cells: on steps of up to 2 m,
-    // under 1e-6 (the rows kernel alone, at coarser patches, is bit for bit).
-    CHECK((fast - scalar).cwiseAbs().maxCoeff() <= 1e-6f);
-    if (res / map.resolution() > lmp::detail::patch_block_max_scale) CHECK((fast.array() == scalar.array()).all());
+    // Bit for bit: all round every step alike (the tests build without FMA contraction).
+    CHECK((fast.array() == scalar.array()).all());
     const auto oracle = lmp::test::oracle_patch(map, centre, heading, Size, res, geometry.subtract_centre_height);
     double worst = 0;
     for (int k = 0; k < Size * Size; ++k) worst = std::max(worst, std::abs(double(fast.data()[k]) - oracle[std::size_t(k)]));
-    CHECK(worst <= 1e-5);
+    CHECK(worst <= 1e-5 * (1 + map.heights().abs().maxCoeff()));  // float heights: relative to their size
   }
   CHECK(inside >= 20);
 }
@@ -123,7 +121,7 @@ void check_fastest_against_scalar(const lmp::Heightmap& map, lmp::Rng& rng, doub
 
 TEST_CASE("patch: the fastest kernel (AVX-512 where the CPU has it) equals the scalar reference") {
   const std::string kernel = lmp::detail::cpu_has_avx512() ? "used" : "not available, both kernels are scalar";
-  MESSAGE("AVX-512 patch rows: " << kernel);
+  MESSAGE("AVX-512 patch kernels: " << kernel);
   const lmp::Heightmap map(random_array(250, 190, 7), 0.02, {-1.0, 2.0});
   lmp::Rng rng(11);
   // Patches up to 1.4 map cells per pixel: blocks of 4 x 4, the rest by rows.
@@ -132,9 +130,13 @@ TEST_CASE("patch: the fastest kernel (AVX-512 where the CPU has it) equals the s
   check_fastest_against_scalar<13>(map, rng, 0.005, 0.028);  // 3 x 3 blocks, a row and a column by rows
   check_fastest_against_scalar<5>(map, rng, 0.005, 0.028);   // 1 block, a row and a column by rows
   check_fastest_against_scalar<3>(map, rng, 0.005, 0.028);   // no block
-  // The steepest map the 1e-6 promise covers: steps of up to 2 m between neighbouring cells.
-  const lmp::Heightmap steep(lmp::HeightArray(2 * random_array(250, 190, 9)), 0.02, {0.0, 0.0});
-  check_fastest_against_scalar<100>(steep, rng, 0.005, 0.028);
+  // Far from zero, where a float's steps are coarse, and on maps of 8 cells and fewer.
+  const lmp::Heightmap high(lmp::HeightArray(1000 + 50 * random_array(250, 190, 9)), 0.02, {0.0, 0.0});
+  check_fastest_against_scalar<100>(high, rng, 0.005, 0.028);
+  for (const auto& [rows, cols] : {std::pair{8, 8}, std::pair{8, 40}, std::pair{40, 8}, std::pair{7, 30}}) {
+    const lmp::Heightmap small(random_array(rows, cols, 10), 0.02, {0.0, 0.0});
+    check_fastest_against_scalar<4>(small, rng, 0.002, 0.02);
+  }
   // Coarser patches: rows alone, on a map large enough for them.
   const lmp::Heightmap large(random_array(420, 410, 8), 0.02, {0.5, -1.0});
   check_fastest_against_scalar<100>(large, rng, 0.0285, 0.04);

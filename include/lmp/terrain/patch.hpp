@@ -25,8 +25,7 @@ struct PatchGeometry {
 };
 
 /// Which code samples a patch's interior: the fastest this CPU runs (AVX-512 where it has it)
-/// or the scalar reference, which the tests compare it with. They agree within 1e-6 m on maps
-/// whose neighbouring cells differ by up to 2 m (see patch_block_avx512.hpp).
+/// or the scalar reference, which the tests compare it with. Both give the same heights.
 enum class PatchKernel { fastest, scalar };
 
 /// Fills `out` with the robot-centred patch for the pose (position, heading).
@@ -67,8 +66,9 @@ void extract_patch(const Heightmap& map, const Eigen::Vector2d& position, double
     return Eigen::Vector2d(r.u + step * r.du, r.v + step * r.dv);
   };
   // The pixels are an affine image of a square: if a rectangle's corners need no clamping,
-  // none of its pixels does. `margin` cells further in guard the vector paths against a
-  // compiler fusing this corner arithmetic differently (one rounding less).
+  // none of its pixels does. The vector paths ask for 1e-6 cells more, against a compiler
+  // fusing this corner arithmetic differently (one rounding less): a pixel on the map's last
+  // row would send them outside it (the rows) or outside their window (the blocks).
   const auto corners_interior = [&](int i0, int i1, int j0, int j1, double margin) {
     for (const int i : {i0, i1}) {
       for (const int j : {j0, j1}) {
@@ -78,7 +78,6 @@ void extract_patch(const Heightmap& map, const Eigen::Vector2d& position, double
     }
     return true;
   };
-  const bool interior = corners_interior(0, Size - 1, 0, Size - 1, 0);
   const auto clamped = [&](int i, int j) {
     const Eigen::Vector2d g = pixel_grid(i, j);
     out(i, j) = map.sample_grid(g.x(), g.y()) - centre;
@@ -89,16 +88,14 @@ void extract_patch(const Heightmap& map, const Eigen::Vector2d& position, double
     // Blocks of 4 x 4 where the patch is no coarser than 1.4 map cells (on a patch across the
     // map's edge, those wholly inside), rows for the rest, the scalar path across the edge.
     const int blocks = scale <= detail::patch_block_max_scale && map.rows() >= 8 && map.cols() >= 8 ? Size / 4 : 0;
-    if (blocks > 0) {
-      const detail::PatchBlockLanes lanes(fu, fv, nu, nv);
-      for (int i = 0; i < 4 * blocks; i += 4) {
-        for (int j = 0; j < 4 * blocks; j += 4) {
-          if (well_inside || corners_interior(i, i + 3, j, j + 3, 1e-6)) {
-            const Eigen::Vector2d g = pixel_grid(i, j);  // the block's first pixel
-            detail::sample_block_interior_avx512(map, lanes, g.x(), g.y(), centre, Size, out.data() + i * Size + j);
-          } else {
-            for (int k = 0; k < 16; ++k) clamped(i + k / 4, j + k % 4);
-          }
+    detail::PatchRow rows[Size];
+    for (int i = 0; i < Size; ++i) rows[i] = row(i);
+    for (int i = 0; i < 4 * blocks; i += 4) {
+      for (int j = 0; j < 4 * blocks; j += 4) {
+        if (well_inside || corners_interior(i, i + 3, j, j + 3, 1e-6)) {
+          detail::sample_block_interior_avx512(map, rows + i, j - half, centre, Size, out.data() + i * Size + j);
+        } else {
+          for (int k = 0; k < 16; ++k) clamped(i + k / 4, j + k % 4);
         }
       }
     }
@@ -106,7 +103,7 @@ void extract_patch(const Heightmap& map, const Eigen::Vector2d& position, double
       const int done = i < 4 * blocks ? 4 * blocks : 0;  // pixels of row i the blocks filled
       if (done == Size) continue;
       if (well_inside) {
-        detail::sample_row_interior_avx512(map, row(i), done - half, Size - done, centre, out.data() + i * Size + done);
+        detail::sample_row_interior_avx512(map, rows[i], done - half, Size - done, centre, out.data() + i * Size + done);
       } else {
         for (int j = done; j < Size; ++j) clamped(i, j);
       }
@@ -114,14 +111,16 @@ void extract_patch(const Heightmap& map, const Eigen::Vector2d& position, double
     return;
   }
 #endif
-  for (int i = 0; i < Size; ++i) {
-    for (int j = 0; j < Size; ++j) {
-      if (interior) {
+  if (corners_interior(0, Size - 1, 0, Size - 1, 0)) {
+    for (int i = 0; i < Size; ++i) {
+      for (int j = 0; j < Size; ++j) {
         const Eigen::Vector2d g = pixel_grid(i, j);
         out(i, j) = map.sample_grid_interior(g.x(), g.y()) - centre;
-      } else {
-        clamped(i, j);
       }
+    }
+  } else {
+    for (int i = 0; i < Size; ++i) {
+      for (int j = 0; j < Size; ++j) clamped(i, j);
     }
   }
 }
