@@ -55,14 +55,39 @@ def check_trial(trial, where):
     p, run = trial.get("predicted_success"), trial.get("run")
     if not isinstance(p, list) or not p or not all(isinstance(x, (int, float)) and 0 <= x <= 1 for x in p):
         raise BadInput(f"{where}: \"predicted_success\" must be a non-empty list of probabilities")
-    if not isinstance(trial.get("path"), list) or len(trial["path"]) != len(p) + 1:
-        raise BadInput(f"{where}: \"path\" must hold one state more than the motions")
+    path = trial.get("path")
+    if not isinstance(path, list) or len(path) != len(p) + 1 or \
+            not all(isinstance(q, list) and len(q) >= 2 and all(isinstance(x, (int, float)) for x in q) for q in path):
+        raise BadInput(f"{where}: \"path\" must hold one state (x, y, ...) more than the motions")
     segments = run.get("segments") if isinstance(run, dict) else None
     if not isinstance(segments, list) or not 1 <= len(segments) <= len(p) or not isinstance(run.get("success"), bool):
         raise BadInput(f"{where}: \"run\" must hold \"success\" and 1 to {len(p)} segments")
-    if not all(isinstance(s, dict) and isinstance(s.get("success"), bool) for s in segments) or \
+    if not all(isinstance(s, dict) and isinstance(s.get("success"), bool) and isinstance(s.get("failure", ""), str)
+               for s in segments) or \
             any(not s["success"] for s in segments[:-1]) or run["success"] != (segments[-1]["success"] and len(segments) == len(p)):
         raise BadInput(f"{where}: the run's segments do not stop at its first failed motion")
+
+
+def check_summaries(report, models, where):
+    """The parts of the report's own summaries that are printed as they are."""
+    def numbers(entry, keys):
+        return isinstance(entry, dict) and all(isinstance(entry.get(k), (int, float)) for k in keys)
+    for m in models:
+        summary = report.get(m)
+        if m == "cnn" and summary is None:
+            continue
+        if not isinstance(summary, dict):
+            raise BadInput(f"{where}: \"{m}\" must be an object")
+        places = summary.get("motions_by_place", {})
+        if not isinstance(places, dict) or not all(numbers(e, ("count", "failures", "mean_predicted_success")) for e in places.values()):
+            raise BadInput(f"{where}: \"{m}\".motions_by_place must hold count, failures and mean_predicted_success")
+        bins = summary.get("sub_path_calibration", [])
+        if not isinstance(bins, list) or not all(numbers(b, ("lower", "count", "mean_predicted", "observed")) for b in bins):
+            raise BadInput(f"{where}: \"{m}\".sub_path_calibration must hold lower, count, mean_predicted and observed")
+    spawnable = report.get("on_spawnable_ground")
+    if spawnable is not None and not (isinstance(spawnable, dict) and isinstance(spawnable.get("pairs"), list)
+                                      and all(isinstance(i, int) for i in spawnable["pairs"])):
+        raise BadInput(f"{where}: \"on_spawnable_ground\" must be null or list its \"pairs\" by id")
 
 
 def load(directory, partial):
@@ -76,18 +101,21 @@ def load(directory, partial):
     if not isinstance(ids, list) or len(ids) != len(ends) or not all(isinstance(i, int) and i >= 0 for i in ids):
         raise BadInput(f"{report_file}: \"finished_pairs\" must list one pair id per start/goal pair")
     models = ["cnn"] + (["geometric"] if report.get("geometric") is not None else [])
+    check_summaries(report, models, report_file)
     pairs = []
     for i, end in zip(ids, ends):
         file = os.path.join(directory, "pairs", f"pair-{i:06d}.json")
         pair = read_json(file)
         for m in models:
-            if not isinstance(pair, dict) or m not in pair.get("trials", {}):
+            if not isinstance(pair, dict) or not isinstance(pair.get("trials"), dict) or m not in pair["trials"]:
                 raise BadInput(f"{file}: has no trial of the {m} model, which the report holds")
             check_trial(pair["trials"][m], f"{file}, trial {m}")
         tilts = (end.get("start_tilt_degrees"), end.get("goal_tilt_degrees")) if isinstance(end, dict) else (None, None)
         if not all(t is None or isinstance(t, (int, float)) for t in tilts):
             raise BadInput(f"{report_file}: the tilts of pair {i} must be numbers")
         pairs.append({"id": i, "file": file, "trials": pair["trials"], "tilts": tilts})
+    if len({t is None for p in pairs for t in p["tilts"]}) > 1:  # lmp lists both for every pair, or none without MuJoCo
+        raise BadInput(f"{report_file}: some start/goal pairs lack their tilts")
     return report, models, pairs
 
 
@@ -120,7 +148,7 @@ def model_misses(name, models, pairs, report, lean, out):
     middle = [p for t in solved for p in t["predicted_success"][1:-1]]
     if middle:
         mean = statistics.mean(middle)
-        out(f"  planned middle motions: {len(middle)}, predicted {mean:.4f} on average (-log p {-math.log(mean):.4f} a motion)")
+        out(f"  planned middle motions: {len(middle)}, predicted {mean:.4f} on average (-log p {-math.log(mean) if mean > 0 else math.inf:.4f} a motion)")
     failures = [(p, t) for p, t in zip(pairs, trials) if failed(t)]
     at_first = [(p, t) for p, t in failures if failed_at(t) == 0]
     out(f"  failed paths: {len(failures)}, {len(at_first)} at their first motion")
@@ -195,7 +223,7 @@ def misses(directory, partial=False, lean=13.0, out=print):
             out(f"{name} on spawnable ground: {len(failures)} failed paths,"
                 f" {sum(failed_at(t) == 0 for t in failures)} at their first motion")
         setup = report.get("setup")
-        if setup not in TAU:
+        if not isinstance(setup, str) or setup not in TAU:
             raise BadInput(f"{directory}: the report's setup {json.dumps(setup)} is none whose tau this script knows ({', '.join(TAU)})")
         tau = TAU[setup]
         first_failures = [p for p in pairs if failed(p["trials"]["cnn"]) and failed_at(p["trials"]["cnn"]) == 0]
@@ -221,6 +249,8 @@ def main(argv=None):
     except BadInput as e:
         print(f"experiment_misses: {e}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader went away (| head): not an error
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     return 0
 
 

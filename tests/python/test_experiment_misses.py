@@ -141,3 +141,39 @@ def test_what_is_not_an_experiment_gets_a_message_naming_the_file(tmp_path, caps
     with pytest.raises(SystemExit):
         experiment_misses.main([str(tmp_path), "--lean", "nan"])
     assert "--lean must be in [0, 180]" in capsys.readouterr().err
+
+
+def test_mutated_experiments_give_figures_or_a_message_never_a_traceback(tmp_path, capsys):
+    # A fuzz of the reader: random edits of a valid experiment's files (keys dropped, values
+    # replaced by other types and numbers) must give exit 0 or a message and exit 2.
+    import random
+    write(tmp_path, [0, 1, 2, 3], [0, 1, 3])
+    files = [tmp_path / "experiment.json"] + sorted((tmp_path / "pairs").iterdir())
+    originals = {f: json.loads(f.read_text()) for f in files}
+    replacements = [None, "x", -1, 0, 1.5, 1e300, [], {}, [1], True]
+    rng = random.Random(7)
+
+    def places(node, path=()):
+        yield path
+        if isinstance(node, dict):
+            for k, v in node.items():
+                yield from places(v, path + (k,))
+        elif isinstance(node, list):
+            for k, v in enumerate(node):
+                yield from places(v, path + (k,))
+
+    for trial in range(400):
+        f = rng.choice(files)
+        data = json.loads(json.dumps(originals[f]))
+        path = rng.choice([p for p in places(data) if p])
+        parent = data
+        for k in path[:-1]:
+            parent = parent[k]
+        if rng.random() < 0.3 and isinstance(parent, dict):
+            del parent[path[-1]]
+        else:
+            parent[path[-1]] = rng.choice(replacements)
+        f.write_text(json.dumps(data))
+        assert experiment_misses.main([str(tmp_path)]) in (0, 2), (trial, f.name, path)
+        f.write_text(json.dumps(originals[f]))
+    capsys.readouterr()
