@@ -57,6 +57,7 @@ nlohmann::json parameters_of(const Command& c, const Budget& budget) {
                    {"seed", c.seed("seed")}};
   p.update(budget_json(budget));
   if (c.is_set("steering")) p["steering"] = c.text("steering");  // only then: older runs resume
+  if (const double w = duration_weight_of(c); w > 0) p["duration_weight"] = w;  // likewise
   return p;
 }
 
@@ -76,6 +77,10 @@ nlohmann::json checked_parameters(nlohmann::json p, const std::string& where) {
        "a count of pairs");
   need("baseline_parameters", p.contains("baseline_parameters") && (p["baseline_parameters"].is_null() || p["baseline_parameters"].is_string()),
        "null or a file name");
+  if (p.contains("duration_weight")) {
+    need("duration_weight", p["duration_weight"].is_number() && p["duration_weight"].get<double>() > 0 &&
+                                std::isfinite(p["duration_weight"].get<double>()), "a positive number (absent: 0)");
+  }
   return p;
 }
 
@@ -92,7 +97,7 @@ experiment::Mask read_mask(const Command& c, const Heightmap& map) {
   return experiment::restricted(inside, read_png(c.text("mask")), "--mask " + c.text("mask"));
 }
 
-// Plans from start to goal with `model` (RRT*, survival risk, the rover's tau and range) and,
+// Plans from start to goal with `model` (RRT*, `cost`, the rover's tau and range) and,
 // when it finds a path, drives it in the simulator from a start moved by `noise`. Over positions
 // (RoverSetup, the baseline) every state is planned at `heading`; over TravelHeadingSpace at the
 // heading of travel. The simulator's controller is the experiment's (rover-se2: along the line),
@@ -100,9 +105,9 @@ experiment::Mask read_mask(const Command& c, const Heightmap& map) {
 template <class Space, class Model>
 experiment::PathTrial plan_and_run(const Model& model, const Heightmap& map, sim::RoverSimulator& simulator,
                                    const Eigen::Vector2d& start, const Eigen::Vector2d& goal, double heading,
-                                   const Budget& budget, std::uint64_t seed, Rng noise) {
+                                   const Budget& budget, const RoverEdgeCost& cost, std::uint64_t seed, Rng noise) {
   using State = typename Space::State;
-  RrtStar<Space, Model, SurvivalRisk> planner(Space(rover_planning_box(map)), model, {},
+  RrtStar<Space, Model, RoverEdgeCost> planner(Space(rover_planning_box(map)), model, cost,
       {.range = RoverSetup::range, .tau = RoverSetup::tau, .seed = seed, .budget = budget});
   const auto plan = planner.solve(rover_state<State>({start.x(), start.y(), heading}),
                                   {rover_state<State>({goal.x(), goal.y(), 0}), RoverSetup::goal_tolerance});
@@ -293,6 +298,7 @@ Command experiment_command() {
               "the simulated rover's controller (default: the setup's, rover towards the target,\n"
               "rover-se2 along the line; e.g. the fixed-heading plans driven as rover-se2 drives)")
       .required("out", "DIR", "directory for experiment.json, the pictures and the finished pairs (DIR/pairs)");
+  duration_weight_option(c);
   spawn_tilt_option(c);
   budget_options(c, "per pair");
   return c;
@@ -341,6 +347,7 @@ int run_experiment(const Command& c) {
   }
   ProgressBar bar("pairs", todo.size());
   const bool se2 = c.text("setup") == RoverSe2Setup::name;
+  const RoverEdgeCost cost{duration_weight_of(c)};  // the same for both models
   sim::RoverParameters rover = rover_parameters(c.text("setup"));
   if (c.is_set("steering")) {
     rover.steering = c.text("steering") == "along-line" ? sim::RoverSteering::along_line : sim::RoverSteering::towards_target;
@@ -354,14 +361,14 @@ int run_experiment(const Command& c) {
                  experiment::PairResult result{start, goal, {}};
                  if (se2) {
                    result.trials["cnn"] = plan_and_run<RoverSe2Setup::Space>(RoverSe2Setup::Model(net, map, Setup::geometry),
-                                                                             *map, *simulator, start, goal, heading, budget, seed + i, noise);
+                                                                             *map, *simulator, start, goal, heading, budget, cost, seed + i, noise);
                  } else {
                    result.trials["cnn"] = plan_and_run<Setup::Space>(Setup::Model(net, map, Setup::geometry, {.heading = heading}),
-                                                                     *map, *simulator, start, goal, heading, budget, seed + i, noise);
+                                                                     *map, *simulator, start, goal, heading, budget, cost, seed + i, noise);
                  }
                  if (baseline) {
                    result.trials["geometric"] = plan_and_run<Setup::Space>(GeometricModel(traversability, *baseline, heading),
-                                                                           *map, *simulator, start, goal, heading, budget, seed + i, noise);
+                                                                           *map, *simulator, start, goal, heading, budget, cost, seed + i, noise);
                  }
                  store.save(i, result, sim::failure_names);
                },

@@ -58,6 +58,7 @@ int finish(const Command& c, const Heightmap& map, const Query& q, const PlanT& 
   j["planner"] = c.is_set("planner") ? c.text("planner") : (c.text("setup") == "diffdrive" ? "sst" : "rrtstar");
   j["map"] = c.text("map");
   j["tau"] = q.tau;
+  if (const double w = duration_weight_of(c); w > 0) j["duration_weight"] = w;  // else the survival risk alone
   j["seed"] = q.seed;
   j["start"] = {q.start.x, q.start.y, q.start.theta};
   j["goal"] = {{"position", {q.goal.x, q.goal.y}}, {"tolerance", q.tolerance}};
@@ -123,14 +124,15 @@ int plan_rover(const Command& c, std::shared_ptr<const Heightmap> map, const Que
   const Goal<State> goal{rover_state<State>({q.goal.x, q.goal.y, 0}), q.tolerance};
   const auto pose = [&](const State& s) { return rover_pose(s, q.start.theta); };
   const std::string planner = c.is_set("planner") ? c.text("planner") : "rrtstar";
+  const RoverEdgeCost cost{duration_weight_of(c)};
   if (planner == "rrt") {
-    Rrt<typename Setup::Space, typename Setup::Model, SurvivalRisk> rrt(
-        space, model, {}, {.range = range, .tau = q.tau, .seed = q.seed, .budget = q.budget});
+    Rrt<typename Setup::Space, typename Setup::Model, RoverEdgeCost> rrt(
+        space, model, cost, {.range = range, .tau = q.tau, .seed = q.seed, .budget = q.budget});
     return finish(c, *map, q, rrt.solve(start, goal), rrt, pose);
   }
   if (planner == "rrtstar") {
-    RrtStar<typename Setup::Space, typename Setup::Model, SurvivalRisk> rrt_star(
-        space, model, {}, {.range = range, .tau = q.tau, .seed = q.seed, .budget = q.budget});
+    RrtStar<typename Setup::Space, typename Setup::Model, RoverEdgeCost> rrt_star(
+        space, model, cost, {.range = range, .tau = q.tau, .seed = q.seed, .budget = q.budget});
     return finish(c, *map, q, rrt_star.solve(start, goal), rrt_star, pose);
   }
   c.fail("--planner " + planner + " does not plan for the rover: use rrt or rrtstar (sst needs --setup diffdrive)");
@@ -141,6 +143,7 @@ int plan_diffdrive(const Command& c, std::shared_ptr<const Heightmap> map, const
   if (c.is_set("planner") && c.text("planner") != "sst") {
     c.fail("--planner " + c.text("planner") + " does not plan for the differential drive: use sst");
   }
+  if (c.is_set("duration-weight")) c.fail("--duration-weight is for the rover's planners: the differential drive's SST counts edges");
   const Setup::Model model(load_network<Setup::Net>(c), map, Setup::geometry);
   const Setup::System system(Setup::Space(Box<double, 2>(map->origin(), map->origin() + map->extent()), Setup::heading_weight));
   Goal<Pose2<double>> goal{q.goal, q.tolerance};
@@ -156,6 +159,7 @@ Command plan_command() {
                     "plan as JSON (and a picture of the terrain, the tree and the path coloured by\n"
                     "each motion's success probability). Exit status 3: no path within the budget.\n"
                     "  rover:     RRT or RRT* over positions with the start's heading, survival risk\n"
+                    "             (--duration-weight adds a cost per predicted second)\n"
                     "  rover-se2: RRT or RRT* over poses with the heading the rover arrives with\n"
                     "  diffdrive: SST over poses with unicycle controls held 1 s, one unit per edge");
   c.required("setup", "rover|rover-se2|diffdrive", "robot and model setup")
@@ -174,6 +178,7 @@ Command plan_command() {
       .required("out", "PLAN.json", "plan to write")
       .option("picture", "PLAN.png", "picture to write");
   budget_options(c, "of the plan");
+  duration_weight_option(c);
   return c;
 }
 

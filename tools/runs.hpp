@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include <lmp/cost/edge_costs.hpp>
 #include <lmp/experiment/start_noise.hpp>
 #include <lmp/robots/diffdrive.hpp>
 #include <lmp/robots/rover.hpp>
@@ -119,6 +120,28 @@ inline nlohmann::json budget_json(const Budget& b) {
                    {"planning_iterations", limit(b.max_iterations, std::numeric_limits<std::size_t>::max())}};
   if (cpu) j["planning_clock"] = "cpu";
   return j;
+}
+
+/// The rover planners' edge cost: the survival risk -log p (the paper's), plus `per_second`
+/// times the motion's predicted duration with --duration-weight, which makes a long detour cost
+/// more than the risk it avoids. Durations below 0 count as 0, so that costs stay non-negative.
+struct RoverEdgeCost {
+  double per_second = 0;
+  double operator()(const MotionEstimate& e, double length) const {
+    const double risk = SurvivalRisk{}(e, length);
+    return per_second > 0 ? risk + per_second * std::max(e.duration, 0.0) : risk;
+  }
+};
+
+inline void duration_weight_option(Command& c) {
+  c.option("duration-weight", "W", "rover: add W per predicted second of each motion to its survival\n"
+                                   "risk -log p (default 0: the survival risk alone)");
+}
+inline double duration_weight_of(const Command& c) {
+  if (!c.is_set("duration-weight")) return 0;
+  const double w = c.real("duration-weight");
+  if (w < 0) c.fail("--duration-weight must be 0 or more, got " + c.text("duration-weight"));
+  return w;
 }
 
 inline Heightmap read_map(const Command& c) {

@@ -139,11 +139,32 @@ expect_success "plan rover, seed 5" plan_rover --seed 5 --out "$dir/first.json"
 expect_success "plan rover, seed 5 again" plan_rover --seed 5 --out "$dir/second.json"
 "$lmp_python" -c 'import json,sys; a,b=(json.load(open(f)) for f in sys.argv[1:]); assert a["solved"]; [d["stats"].pop(k) for d in (a,b) for k in ("seconds","first_solution_seconds","cost_trace")]; sys.exit(a!=b)' \
   "$dir/first.json" "$dir/second.json" && ok || bad "the same seed and iteration budget give the same plan"
+# --duration-weight W: each edge costs -log p + W d (d the predicted duration); 0 is the default.
+expect_success "plan rover, duration weight 0" plan_rover --seed 5 --duration-weight 0 --out "$dir/dw0.json"
+expect_success "plan rover, duration weight 2" plan_rover --seed 5 --duration-weight 2 --out "$dir/dw2.json"
+"$lmp_python" - "$dir/first.json" "$dir/dw0.json" "$dir/dw2.json" <<'PY' && ok || bad "--duration-weight: 0 plans as without it; 2 adds 2 per predicted second to every edge's cost"
+import json, math, sys
+plain, zero, two = (json.load(open(f)) for f in sys.argv[1:])
+for d in (plain, zero, two):
+    for k in ("seconds", "first_solution_seconds", "cost_trace"):
+        d["stats"].pop(k)
+assert plain == zero and "duration_weight" not in plain
+assert two["duration_weight"] == 2 and two["solved"]
+for e in two["edges"]:
+    expected = -math.log(e["p_success"]) + 2 * max(e["duration"], 0)
+    assert abs(e["cost"] - expected) < 1e-9 * expected, (e, expected)
+assert abs(two["cost"] - sum(e["cost"] for e in two["edges"])) < 1e-9 * two["cost"]
+PY
+expect_error "plan: negative duration weight" "--duration-weight must be 0 or more, got -1" plan_rover --duration-weight -1
+expect_error "plan: NaN duration weight" "needs a finite number" plan_rover --duration-weight nan
 expect_success "terrain flat.npy" "$lmp" terrain --family bumps --size 1 --cells 160 --max-height 0.02 --out "$dir/flat.npy"
 expect_success "plan diffdrive" "$lmp" plan --setup diffdrive --map "$dir/flat.npy" --resolution 0.00625 --weights "$dir/dd.safetensors" \
   --start 0.3,0.3,0 --goal 0.6,0.4 --tau 0.01 --iterations 3000 --out "$dir/dd.json"
 "$lmp_python" -c 'import json,sys; p=json.load(open(sys.argv[1])); assert p["solved"] and len(p["edges"]) > 0 and all("v" in e and "omega" in e for e in p["edges"])' \
   "$dir/dd.json" && ok || bad "a diffdrive plan is solved and records its controls"
+expect_error "plan: duration weight for the diffdrive" "--duration-weight is for the rover's planners" "$lmp" plan --setup diffdrive \
+  --map "$dir/flat.npy" --resolution 0.00625 --weights "$dir/dd.safetensors" --start 0.3,0.3,0 --goal 0.6,0.4 --iterations 10 \
+  --duration-weight 1 --out "$dir/dd-dw.json"
 cp "$dir/plan.json" "$dir/keep.json"
 expect_error "plan: unknown setup" "--setup must be rover, rover-se2 or diffdrive" plan_rover --setup tank
 expect_error "plan: tau 0" "--tau must lie in (0, 1)" plan_rover --tau 0
@@ -380,6 +401,15 @@ assert [p["path"] for p in a["cnn"]["paths"]] == [p["path"] for p in b["cnn"]["p
 assert [p["run"] for p in a["cnn"]["paths"]] != [p["run"] for p in b["cnn"]["paths"]]
 PY
 expect_error "experiment: unknown steering" "--steering must be towards-target or along-line, got 'sideways'" experiment --steering sideways
+# A duration weight is part of the experiment (recorded, so that it resumes only with it); 0 is
+# the default, so the same experiment.
+expect_success "experiment paths, duration weight 0: the same experiment" experiment --duration-weight 0
+grep -q "resuming: 2 pairs" "$dir/out" && ok || bad "experiment: --duration-weight 0 resumes the experiment without it ($(cat "$dir/out"))"
+expect_error "experiment: another duration weight" '"duration_weight": none there, 1.0 here' experiment --duration-weight 1
+expect_success "experiment paths, duration weight 1" experiment --duration-weight 1 --out "$dir/exp-dw"
+"$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r["duration_weight"] == 1 and r["cnn"]["solved"] >= 1' \
+  "$dir/exp-dw/experiment.json" && ok || bad "experiment: the duration weight is recorded in the report"
+expect_error "experiment: negative duration weight" "--duration-weight must be 0 or more" experiment --duration-weight -2 --out "$dir/exp-dw2"
 expect_error "experiment: pairs too far apart" "no start/goal pairs" experiment --min-distance 50
 expect_success "terrain mask.png" "$lmp" terrain --family bumps --size 1 --cells 10 --max-height 0.02 --out "$dir/mask.png"
 expect_error "experiment: mask of another size" "they must match" experiment --mask "$dir/mask.png"
