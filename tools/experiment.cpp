@@ -79,7 +79,7 @@ nlohmann::json checked_parameters(nlohmann::json p, const std::string& where) {
        "null or a file name");
   if (p.contains("duration_weight")) {
     need("duration_weight", p["duration_weight"].is_number() && p["duration_weight"].get<double>() > 0 &&
-                                std::isfinite(p["duration_weight"].get<double>()), "a positive number (absent: 0)");
+                                p["duration_weight"].get<double>() <= max_duration_weight, "a positive number up to 1e6 (absent: 0)");
   }
   return p;
 }
@@ -272,11 +272,12 @@ double spawn_tilt_of(const Command& c) {
 Command experiment_command() {
   Command c("experiment paths",
             "The paper's path experiment (Sec. V-A): random start/goal pairs inside a mask, each\n"
-            "planned with RRT* (survival risk, tau 0.5, range 0.45 m; rover: heading fixed towards the\n"
-            "goal, rover-se2: each motion estimated from the heading the rover arrives with) and\n"
-            "executed in MuJoCo; reports Table I (counts and AUC of single motions, paths and\n"
-            "sub-paths), the executed success rate, the sub-path calibration and the predicted vs\n"
-            "measured durations (3 s bins), as JSON and PNG.\n"
+            "planned with RRT* (survival risk, plus a cost per second with --duration-weight; tau 0.5,\n"
+            "range 0.45 m; rover: heading fixed towards the goal, rover-se2: each motion estimated\n"
+            "from the heading the rover arrives with) and executed in MuJoCo; reports Table I\n"
+            "(counts and AUC of single motions, paths and sub-paths), the executed success rate,\n"
+            "the sub-path calibration and the predicted vs measured durations (3 s bins), as JSON\n"
+            "and PNG.\n"
             "Each finished pair is kept in OUT/pairs: an interrupted run resumes where it stopped\n"
             "(run it again with the same options), and shards (--shard i/n, e.g. one per machine\n"
             "under GNU parallel or a Slurm array) run their pairs into the same directory or into\n"

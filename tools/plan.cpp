@@ -159,7 +159,7 @@ Command plan_command() {
                     "plan as JSON (and a picture of the terrain, the tree and the path coloured by\n"
                     "each motion's success probability). Exit status 3: no path within the budget.\n"
                     "  rover:     RRT or RRT* over positions with the start's heading, survival risk\n"
-                    "             (--duration-weight adds a cost per predicted second)\n"
+                    "             (with --duration-weight, RRT* adds a cost per predicted second)\n"
                     "  rover-se2: RRT or RRT* over poses with the heading the rover arrives with\n"
                     "  diffdrive: SST over poses with unicycle controls held 1 s, one unit per edge");
   c.required("setup", "rover|rover-se2|diffdrive", "robot and model setup")

@@ -124,23 +124,29 @@ inline nlohmann::json budget_json(const Budget& b) {
 
 /// The rover planners' edge cost: the survival risk -log p (the paper's), plus `per_second`
 /// times the motion's predicted duration with --duration-weight, which makes a long detour cost
-/// more than the risk it avoids. Durations below 0 count as 0, so that costs stay non-negative.
+/// more than the risk it avoids. Durations below 0 (or NaN) count as 0, so that costs stay
+/// non-negative.
 struct RoverEdgeCost {
   double per_second = 0;
   double operator()(const MotionEstimate& e, double length) const {
     const double risk = SurvivalRisk{}(e, length);
-    return per_second > 0 ? risk + per_second * std::max(e.duration, 0.0) : risk;
+    return per_second > 0 ? risk + per_second * (e.duration > 0 ? e.duration : 0.0) : risk;
   }
 };
 
+/// The largest --duration-weight: far past any use (-log p would no longer count), and small
+/// enough that a path's sum of costs stays finite.
+inline constexpr double max_duration_weight = 1e6;
+
 inline void duration_weight_option(Command& c) {
-  c.option("duration-weight", "W", "rover: add W per predicted second of each motion to its survival\n"
-                                   "risk -log p (default 0: the survival risk alone)");
+  c.option("duration-weight", "W", "rover, rover-se2: RRT* adds W per predicted second to each motion's -log p");
 }
 inline double duration_weight_of(const Command& c) {
   if (!c.is_set("duration-weight")) return 0;
   const double w = c.real("duration-weight");
-  if (w < 0) c.fail("--duration-weight must be 0 or more, got " + c.text("duration-weight"));
+  if (!(w >= 0 && w <= max_duration_weight)) {
+    c.fail("--duration-weight must be in [0, " + std::to_string(int(max_duration_weight)) + "], got " + c.text("duration-weight"));
+  }
   return w;
 }
 

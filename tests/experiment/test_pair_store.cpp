@@ -71,6 +71,11 @@ TEST_CASE("pair store: a directory of another experiment is refused, naming what
   CHECK_NOTHROW(PairStore(dir.path, {{"seed", 3}, {"pairs", 40}}));
   CHECK_THROWS_WITH_AS(PairStore(dir.path, {{"seed", 4}, {"pairs", 40}}), doctest::Contains("\"seed\": 3 there, 4 here"), Error);
   CHECK_THROWS_WITH_AS(PairStore::read_parameters(dir.path / "none"), doctest::Contains("no parameters.json"), Error);
+  // A parameter only one side has is named from either side (optional ones are stored when set).
+  CHECK_THROWS_WITH_AS(PairStore(dir.path, {{"seed", 3}, {"pairs", 40}, {"weight", 1}}), doctest::Contains("\"weight\": none there, 1 here"), Error);
+  TempDir other;
+  const PairStore weighted(other.path, {{"seed", 3}, {"pairs", 40}, {"weight", 1}});
+  CHECK_THROWS_WITH_AS(PairStore(other.path, {{"seed", 3}, {"pairs", 40}}), doctest::Contains("\"weight\": 1 there, none here"), Error);
 }
 
 TEST_CASE("pair store: an experiment grows to more pairs, keeping its finished ones; it does not shrink") {

@@ -155,7 +155,7 @@ for e in two["edges"]:
     assert abs(e["cost"] - expected) < 1e-9 * expected, (e, expected)
 assert abs(two["cost"] - sum(e["cost"] for e in two["edges"])) < 1e-9 * two["cost"]
 PY
-expect_error "plan: negative duration weight" "--duration-weight must be 0 or more, got -1" plan_rover --duration-weight -1
+expect_error "plan: negative duration weight" "--duration-weight must be in [0, 1000000], got -1" plan_rover --duration-weight -1
 expect_error "plan: NaN duration weight" "needs a finite number" plan_rover --duration-weight nan
 expect_success "terrain flat.npy" "$lmp" terrain --family bumps --size 1 --cells 160 --max-height 0.02 --out "$dir/flat.npy"
 expect_success "plan diffdrive" "$lmp" plan --setup diffdrive --map "$dir/flat.npy" --resolution 0.00625 --weights "$dir/dd.safetensors" \
@@ -407,9 +407,11 @@ expect_success "experiment paths, duration weight 0: the same experiment" experi
 grep -q "resuming: 2 pairs" "$dir/out" && ok || bad "experiment: --duration-weight 0 resumes the experiment without it ($(cat "$dir/out"))"
 expect_error "experiment: another duration weight" '"duration_weight": none there, 1.0 here' experiment --duration-weight 1
 expect_success "experiment paths, duration weight 1" experiment --duration-weight 1 --out "$dir/exp-dw"
-"$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r["duration_weight"] == 1 and r["cnn"]["solved"] >= 1' \
-  "$dir/exp-dw/experiment.json" && ok || bad "experiment: the duration weight is recorded in the report"
-expect_error "experiment: negative duration weight" "--duration-weight must be 0 or more" experiment --duration-weight -2 --out "$dir/exp-dw2"
+"$lmp_python" -c 'import json,sys; r,b=(json.load(open(f)) for f in sys.argv[1:]); assert r["duration_weight"] == 1 and r["cnn"]["solved"] >= 1; assert [p.get("path") for p in r["cnn"]["paths"]] != [p.get("path") for p in b["cnn"]["paths"]]' \
+  "$dir/exp-dw/experiment.json" "$dir/exp/experiment.json" && ok || bad "experiment: the duration weight is recorded in the report and changes the plans"
+expect_error "experiment: a weighted experiment resumed without its weight" '"duration_weight": 1.0 there, none here' experiment --out "$dir/exp-dw"
+expect_error "experiment: negative duration weight" "--duration-weight must be in [0, 1000000], got -2" experiment --duration-weight -2 --out "$dir/exp-dw2"
+expect_error "experiment: huge duration weight" "--duration-weight must be in [0, 1000000], got 1e307" experiment --duration-weight 1e307 --out "$dir/exp-dw2"
 expect_error "experiment: pairs too far apart" "no start/goal pairs" experiment --min-distance 50
 expect_success "terrain mask.png" "$lmp" terrain --family bumps --size 1 --cells 10 --max-height 0.02 --out "$dir/mask.png"
 expect_error "experiment: mask of another size" "they must match" experiment --mask "$dir/mask.png"
