@@ -58,7 +58,8 @@ class PairStore {
       }
     }
     for (const auto& [key, value] : grown.items()) {  // or one that only the stored experiment has
-      if (differs == "the parameters" && !parameters.contains(key)) differs = "\"" + key + "\": " + value.dump() + " there, none here";
+      if (differs != "the parameters") break;
+      if (!parameters.contains(key)) differs = "\"" + key + "\": " + value.dump() + " there, none here";
     }
     throw Error(dir_.string() + " holds pairs of another experiment (" + differs +
                 "); use another output directory, or the same options to resume it");

@@ -60,8 +60,10 @@ void extract_patch(const Heightmap& map, const Eigen::Vector2d& position, double
     const double ahead = half - 1 - i;
     return detail::PatchRow{u0 + ahead * fu, v0 + ahead * fv, nu, nv};
   };
+  detail::PatchRow rows[Size];
+  for (int i = 0; i < Size; ++i) rows[i] = row(i);
   const auto pixel_grid = [&](int i, int j) {  // pixel (i, j) in grid units, in the rows' order
-    const detail::PatchRow r = row(i);
+    const detail::PatchRow& r = rows[i];
     const double step = j - half;
     return Eigen::Vector2d(r.u + step * r.du, r.v + step * r.dv);
   };
@@ -88,8 +90,6 @@ void extract_patch(const Heightmap& map, const Eigen::Vector2d& position, double
     // Blocks of 4 x 4 where the patch is no coarser than 1.4 map cells (on a patch across the
     // map's edge, those wholly inside), rows for the rest, the scalar path across the edge.
     const int blocks = scale <= detail::patch_block_max_scale && map.rows() >= 8 && map.cols() >= 8 ? Size / 4 : 0;
-    detail::PatchRow rows[Size];
-    for (int i = 0; i < Size; ++i) rows[i] = row(i);
     for (int i = 0; i < 4 * blocks; i += 4) {
       for (int j = 0; j < 4 * blocks; j += 4) {
         if (well_inside || corners_interior(i, i + 3, j, j + 3, 1e-6)) {
