@@ -182,10 +182,12 @@ py::dict plan_dict(bool solved, const std::vector<lmp::Pose2<double>>& states, c
   return out;
 }
 
-// Plans with the setup's planner (rover: RRT*, survival risk, the start's heading held; diffdrive:
-// SST, one unit per edge), the budget in iterations and/or seconds.
+// Plans with the setup's planner, the budget in iterations and/or seconds: rover: RRT* over
+// positions with the start's heading held; rover-se2: RRT* over poses, each with the heading the
+// rover arrives with (the edge cost of both: the survival risk plus duration_weight per
+// predicted second); diffdrive: SST, one unit per edge.
 py::dict plan(const Network& network, std::shared_ptr<const lmp::Heightmap> map, std::vector<double> start,
-              std::vector<double> goal, std::size_t iterations, double seconds, std::uint64_t seed) {
+              std::vector<double> goal, std::size_t iterations, double seconds, std::uint64_t seed, double duration_weight) {
   if (start.size() != 3 || goal.size() < 2) throw py::value_error("start must be (x, y, theta), goal (x, y)");
   for (const double v : start) {
     if (!std::isfinite(v)) throw py::value_error("start: not finite");
@@ -193,23 +195,30 @@ py::dict plan(const Network& network, std::shared_ptr<const lmp::Heightmap> map,
   for (const double v : goal) {
     if (!std::isfinite(v)) throw py::value_error("goal: not finite");
   }
+  if (constexpr double max = lmp::RiskAndDuration::max_per_second; !(duration_weight >= 0 && duration_weight <= max)) {
+    throw py::value_error("duration_weight must be in [0, " + std::to_string(int(max)) + "], got " +
+                          py::str(py::float_(duration_weight)).cast<std::string>());
+  }
   const lmp::Budget budget{.max_iterations = iterations,
                            .max_wall_seconds = seconds > 0 ? seconds : std::numeric_limits<double>::infinity()};
-  if (network.setup() == "rover") {
-    using Setup = lmp::RoverSetup;
-    const Setup::Model model(network.get<Setup::Net>(), map, Setup::geometry, {.heading = start[2]});
-    const Eigen::Vector2d margin = Eigen::Vector2d::Constant(Setup::map_margin);
-    lmp::RrtStar<Setup::Space, Setup::Model, lmp::SurvivalRisk> planner(
-        Setup::Space({map->origin() + margin, map->origin() + map->extent() - margin}), model, {},
+  const auto plan_rover = [&]<class Setup>(Setup) {
+    using State = typename Setup::Space::State;
+    const auto model = lmp::rover_model<Setup>(network.get<typename Setup::Net>(), map, start[2]);
+    lmp::RrtStar<typename Setup::Space, typename Setup::Model, lmp::RiskAndDuration> planner(
+        typename Setup::Space(lmp::rover_planning_box(*map)), model, {duration_weight},
         {.range = Setup::range, .tau = Setup::tau, .seed = seed, .budget = budget});
     const auto result = [&] {
       py::gil_scoped_release release;
-      return planner.solve({start[0], start[1]}, {{goal[0], goal[1]}, Setup::goal_tolerance});
+      return planner.solve(lmp::rover_state<State>({start[0], start[1], start[2]}),
+                           {lmp::rover_state<State>({goal[0], goal[1], 0}), Setup::goal_tolerance});
     }();
     std::vector<lmp::Pose2<double>> states;
-    for (const auto& q : result.states) states.push_back({q.x(), q.y(), start[2]});
+    for (const auto& q : result.states) states.push_back(lmp::rover_pose(q, start[2]));
     return plan_dict(result.solved, states, result.estimates, result.cost, result.stats.iterations);
-  }
+  };
+  if (network.setup() == lmp::RoverSetup::name) return plan_rover(lmp::RoverSetup{});
+  if (network.setup() == lmp::RoverSe2Setup::name) return plan_rover(lmp::RoverSe2Setup{});
+  if (duration_weight > 0) throw py::value_error("duration_weight is for the rover setups: the differential drive's SST counts edges");
   using Setup = lmp::DiffDriveSetup;
   const Setup::Model model(network.get<Setup::Net>(), map, Setup::geometry);
   const Setup::System system(Setup::Space({map->origin(), map->origin() + map->extent()}, Setup::heading_weight));
@@ -450,16 +459,18 @@ PYBIND11_MODULE(lmp, m) {
   m.def("patches", &patches, py::arg("map"), py::arg("poses"), py::arg("setup"),
         "Robot-centred patches [n, s, s] (float32) of the setup at poses [n, 3] (x, y, theta).");
 
-  py::class_<Network>(m, "Network", "A setup's network ('rover' or 'diffdrive') with weights from a safetensors file.")
+  py::class_<Network>(m, "Network", "A setup's network ('rover', 'rover-se2' or 'diffdrive') with weights from a safetensors file.")
       .def(py::init<const std::string&, const std::string&>(), py::arg("setup"), py::arg("weights"))
       .def_property_readonly("setup", &Network::setup)
       .def("predict", &Network::predict, py::arg("patches"), py::arg("motions"),
            "(success probability, regression) [n, 2] for patches [n, s, s] and motions [n, 2] in the setup's units.");
 
   m.def("plan", &plan, py::arg("network"), py::arg("map"), py::arg("start"), py::arg("goal"), py::arg("iterations") = 10000,
-        py::arg("seconds") = 0.0, py::arg("seed") = 0,
-        "Plans from start (x, y, theta) to goal (x, y) with the network's setup (rover: RRT*, diffdrive: SST); "
-        "a dict with solved, states [n, 3], p_success, regression, success_probability, cost (and controls).");
+        py::arg("seconds") = 0.0, py::arg("seed") = 0, py::arg("duration_weight") = 0.0,
+        "Plans from start (x, y, theta) to goal (x, y) with the network's setup (rover: RRT* at the start's heading; "
+        "rover-se2: RRT* over poses with the heading of arrival; diffdrive: SST); rover edges cost -log p plus "
+        "duration_weight per predicted second. A dict with solved, states [n, 3], p_success, regression, "
+        "success_probability, cost (and controls).");
   m.def("simulate_diffdrive", &simulate_diffdrive, py::arg("map"), py::arg("start"), py::arg("controls"),
         "Runs controls [n, 2] (v, omega; 1 s each) in the differential drive's simulator: a dict with success and, "
         "per motion that ran, motions_success, motions_duration, motions_failure, motions_end [k, 3].");

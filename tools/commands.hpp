@@ -30,6 +30,8 @@ Command experiment_command();
 int run_experiment(const Command& c);
 Command merge_command();
 int run_merge(const Command& c);
+Command compare_command();
+int run_compare(const Command& c);
 
 Command door_command();
 int run_door(const Command& c);

@@ -3,7 +3,7 @@
 
 // lmp experiment paths: the paper's path experiment (random start/goal pairs planned, executed,
 // and the sub-path analysis), resumable and sharded; lmp experiment merge: one report from the
-// pairs of several shards.
+// pairs of several shards; lmp experiment compare: two models on the same pairs, pair by pair.
 
 #include <cmath>
 #include <filesystem>
@@ -14,6 +14,7 @@
 #include <span>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <lmp/experiment/pair_store.hpp>
@@ -79,7 +80,7 @@ nlohmann::json checked_parameters(nlohmann::json p, const std::string& where) {
        "null or a file name");
   if (p.contains("duration_weight")) {
     need("duration_weight", p["duration_weight"].is_number() && p["duration_weight"].get<double>() > 0 &&
-                                p["duration_weight"].get<double>() <= max_duration_weight, "a positive number up to 1e6 (absent: 0)");
+                                p["duration_weight"].get<double>() <= RiskAndDuration::max_per_second, "a positive number up to 1e6 (absent: 0)");
   }
   return p;
 }
@@ -105,9 +106,9 @@ experiment::Mask read_mask(const Command& c, const Heightmap& map) {
 template <class Space, class Model>
 experiment::PathTrial plan_and_run(const Model& model, const Heightmap& map, sim::RoverSimulator& simulator,
                                    const Eigen::Vector2d& start, const Eigen::Vector2d& goal, double heading,
-                                   const Budget& budget, const RoverEdgeCost& cost, std::uint64_t seed, Rng noise) {
+                                   const Budget& budget, const RiskAndDuration& cost, std::uint64_t seed, Rng noise) {
   using State = typename Space::State;
-  RrtStar<Space, Model, RoverEdgeCost> planner(Space(rover_planning_box(map)), model, cost,
+  RrtStar<Space, Model, RiskAndDuration> planner(Space(rover_planning_box(map)), model, cost,
       {.range = RoverSetup::range, .tau = RoverSetup::tau, .seed = seed, .budget = budget});
   const auto plan = planner.solve(rover_state<State>({start.x(), start.y(), heading}),
                                   {rover_state<State>({goal.x(), goal.y(), 0}), RoverSetup::goal_tolerance});
@@ -140,6 +141,25 @@ nlohmann::json model_report(const std::vector<experiment::PathTrial>& trials, co
   return j;
 }
 
+// One side of a paired comparison: its key in the JSON and its name in the printed line.
+struct Side {
+  std::string key, name;
+};
+
+// How two models did on the pairs both solve, as JSON and as one printed line.
+nlohmann::json both_solved_report(const experiment::PairedSuccess& s, const Side& first, const Side& second,
+                                  const std::string& label_suffix) {
+  std::cout << "on the " << s.pairs << " pairs both solve" << label_suffix << ": " << first.name << " succeeded "
+            << s.first_succeeded << " times, " << second.name << " " << s.second_succeeded << " (" << first.name << " alone "
+            << s.only_first << ", " << second.name << " alone " << s.only_second << "; sign test p = " << s.sign_test_p << ")\n";
+  return {{"pairs", s.pairs},
+          {first.key + "_succeeded", s.first_succeeded},
+          {second.key + "_succeeded", s.second_succeeded},
+          {"only_" + first.key, s.only_first},
+          {"only_" + second.key, s.only_second},
+          {"sign_test_p", s.sign_test_p}};
+}
+
 // Each model's report (experiment.json's "cnn" and "geometric") over `results`, their pictures
 // written into `dir` with names starting `prefix`, and how the two compare on the pairs both
 // solve ("both_solved").
@@ -154,19 +174,30 @@ void model_reports(nlohmann::json& report, const std::vector<experiment::PairRes
   report["cnn"] = model_report(cnn, map, dir, prefix, "CNN" + label_suffix);
   if (!baseline) return;
   report["geometric"] = model_report(geometric, map, dir, prefix + "geometric-", "geometric baseline" + label_suffix);
-  const experiment::PairedSuccess s = experiment::paired_success(cnn, geometric);
-  report["both_solved"] = {{"pairs", s.pairs},
-                           {"cnn_succeeded", s.first_succeeded},
-                           {"geometric_succeeded", s.second_succeeded},
-                           {"only_cnn", s.only_first},
-                           {"only_geometric", s.only_second},
-                           {"sign_test_p", s.sign_test_p}};
-  std::cout << "on the " << s.pairs << " pairs both solve" << label_suffix << ": the CNN's runs succeeded " << s.first_succeeded
-            << " times, the baseline's " << s.second_succeeded << " (the CNN's alone " << s.only_first << ", the baseline's alone "
-            << s.only_second << "; sign test p = " << s.sign_test_p << ")\n";
+  report["both_solved"] = both_solved_report(experiment::paired_success(cnn, geometric), {"cnn", "the CNN"},
+                                             {"geometric", "the baseline"}, label_suffix);
+}
+
+// Pair `i`'s (`r`'s) trial of `model` ("cnn" or "geometric"). \throws lmp::Error naming the file
+// if it has none.
+const experiment::PathTrial& trial_of(const experiment::PairStore& store, std::size_t i, const experiment::PairResult& r,
+                                      const std::string& model) {
+  const auto t = r.trials.find(model);
+  if (t == r.trials.end()) throw Error(store.file(i).string() + ": has no trial of the " + model + " model (remove the file to run the pair again)");
+  return t->second;
 }
 
 #ifdef LMP_HAVE_MUJOCO
+// Pair `pair`'s spawn tilts. \throws lmp::Error naming the pair's file if an end is off the map.
+experiment::SpawnTilts spawn_tilts_of(sim::RoverSimulator& simulator, const experiment::PairStore& store, std::size_t pair,
+                                      const Eigen::Vector2d& start, const Eigen::Vector2d& goal) {
+  try {
+    return experiment::spawn_tilts(simulator, start, goal);
+  } catch (const Error& e) {
+    throw Error(store.file(pair).string() + ": " + e.what() + " (a pair of another map?)");
+  }
+}
+
 // experiment.json's "on_spawnable_ground": the reports over the pairs `pairs` of `store` (their
 // `results`) whose ends the rover settles on within `max_tilt` degrees of level, our stand-in
 // for the paper's rule (experiment::on_spawnable_ground); each pair's tilts go into `pair_list`.
@@ -181,12 +212,7 @@ nlohmann::json spawnable_report(const experiment::PairStore& store, std::span<co
   std::vector<experiment::PairResult> kept;
   nlohmann::json ids = nlohmann::json::array();
   for (std::size_t k = 0; k < results.size(); ++k) {
-    experiment::SpawnTilts tilts;
-    try {
-      tilts = experiment::spawn_tilts(simulator, results[k].start, results[k].goal);
-    } catch (const Error& e) {
-      throw Error(store.file(pairs[k]).string() + ": " + e.what() + " (a pair of another map?)");
-    }
+    const experiment::SpawnTilts tilts = spawn_tilts_of(simulator, store, pairs[k], results[k].start, results[k].goal);
     pair_list[k]["start_tilt_degrees"] = tilts.start;
     pair_list[k]["goal_tilt_degrees"] = tilts.goal;
     if (experiment::on_spawnable_ground(tilts, max_tilt)) kept.push_back(results[k]), ids.push_back(pairs[k]);
@@ -217,9 +243,8 @@ void write_report(const experiment::PairStore& store, const nlohmann::json& para
   const bool baseline = !parameters["baseline_parameters"].is_null();
   for (const std::size_t i : pairs) {
     const auto& r = results.emplace_back(*store.load(i, sim::failure_names));
-    if (!r.trials.contains("cnn") || (baseline && !r.trials.contains("geometric"))) {
-      throw Error(store.file(i).string() + ": has no trial of the " + (r.trials.contains("cnn") ? "geometric" : "cnn") + " model");
-    }
+    trial_of(store, i, r, "cnn");
+    if (baseline) trial_of(store, i, r, "geometric");
     pair_list.push_back({{"start", {r.start.x(), r.start.y()}}, {"goal", {r.goal.x(), r.goal.y()}}});
   }
   nlohmann::json report = parameters;
@@ -348,7 +373,7 @@ int run_experiment(const Command& c) {
   }
   ProgressBar bar("pairs", todo.size());
   const bool se2 = c.text("setup") == RoverSe2Setup::name;
-  const RoverEdgeCost cost{duration_weight_of(c)};  // the same for both models
+  const RiskAndDuration cost{duration_weight_of(c)};  // the same for both models
   sim::RoverParameters rover = rover_parameters(c.text("setup"));
   if (c.is_set("steering")) {
     rover.steering = c.text("steering") == "along-line" ? sim::RoverSteering::along_line : sim::RoverSteering::towards_target;
@@ -356,17 +381,15 @@ int run_experiment(const Command& c) {
   parallel_for(todo.size(), threads, [&] { return std::make_unique<sim::RoverSimulator>(*map, rover); },
                [&](std::size_t k, std::unique_ptr<sim::RoverSimulator>& simulator) {
                  const std::size_t i = todo[k];
-                 const auto& [start, goal] = pairs[i];
+                 const Eigen::Vector2d &start = pairs[i].first, &goal = pairs[i].second;
                  const double heading = experiment::start_heading(start, goal);
                  const Rng noise(derive_seed(seed, i));  // the same start for both models
                  experiment::PairResult result{start, goal, {}};
-                 if (se2) {
-                   result.trials["cnn"] = plan_and_run<RoverSe2Setup::Space>(RoverSe2Setup::Model(net, map, Setup::geometry),
-                                                                             *map, *simulator, start, goal, heading, budget, cost, seed + i, noise);
-                 } else {
-                   result.trials["cnn"] = plan_and_run<Setup::Space>(Setup::Model(net, map, Setup::geometry, {.heading = heading}),
-                                                                     *map, *simulator, start, goal, heading, budget, cost, seed + i, noise);
-                 }
+                 const auto cnn = [&]<class S>(S) {
+                   return plan_and_run<typename S::Space>(rover_model<S>(net, map, heading), *map, *simulator, start, goal,
+                                                          heading, budget, cost, seed + i, noise);
+                 };
+                 result.trials["cnn"] = se2 ? cnn(RoverSe2Setup{}) : cnn(RoverSetup{});
                  if (baseline) {
                    result.trials["geometric"] = plan_and_run<Setup::Space>(GeometricModel(traversability, *baseline, heading),
                                                                            *map, *simulator, start, goal, heading, budget, cost, seed + i, noise);
@@ -418,7 +441,7 @@ int run_merge(const Command& c) {
     if (experiment::PairStore::read_parameters(source / "pairs") != parameters) {
       c.fail(source.string() + " holds the pairs of another experiment than " + defining.string());
     }
-    const experiment::PairStore shard(source / "pairs", parameters);
+    const auto shard = experiment::PairStore::reader(source / "pairs");
     for (std::size_t i = 0; i < n; ++i) {
       if (store.has(i)) continue;
       if (const auto r = shard.load(i, sim::failure_names)) store.save(i, *r, sim::failure_names), ++copied;
@@ -435,6 +458,173 @@ int run_merge(const Command& c) {
     const auto missing = store.missing(n);
     c.fail(std::to_string(missing.size()) + " of " + std::to_string(n) + " pairs are missing (the first: pair " +
            std::to_string(missing.front()) + "): run the shards that hold them, or give their directories with --from");
+  }
+  return 0;
+}
+
+namespace {
+
+// One model's trials in an experiment: --first / --second "DIR" or "DIR:MODEL".
+struct ModelTrials {
+  std::filesystem::path dir;
+  std::string model = "cnn";
+  nlohmann::json parameters;
+  std::string label() const { return dir.string() + ":" + model; }
+};
+
+ModelTrials model_trials_of(const Command& c, const std::string& option) {
+  const std::string text = c.text(option);
+  ModelTrials m;
+  m.dir = text;
+  // DIR:MODEL, unless DIR itself holds the colon (an existing directory, say runs/12:30).
+  if (const auto colon = text.rfind(':'); colon != std::string::npos && !std::filesystem::is_directory(text)) {
+    m.dir = text.substr(0, colon), m.model = text.substr(colon + 1);
+    if (m.model != "cnn" && m.model != "geometric") {
+      c.fail("--" + option + " " + text + ": the model after ':' must be cnn or geometric, got '" + m.model +
+             "' (or no directory is called " + text + ")");
+    }
+  }
+  const std::filesystem::path pairs = m.dir / "pairs";
+  m.parameters = checked_parameters(experiment::PairStore::read_parameters(pairs), (pairs / "parameters.json").string());
+  if (m.model == "geometric" && m.parameters["baseline_parameters"].is_null()) {
+    c.fail(m.dir.string() + " ran no geometric baseline (lmp experiment paths --baseline): compare its cnn");
+  }
+  return m;
+}
+
+// Refuses two experiments whose pairs are drawn differently; the pairs' own ends are checked too.
+void check_same_pairs(const Command& c, const ModelTrials& first, const ModelTrials& second) {
+  if (first.model == second.model && std::filesystem::equivalent(first.dir, second.dir)) {
+    c.fail("--first and --second are both " + first.label() + ": compare two experiments, or DIR:cnn with DIR:geometric");
+  }
+  for (const char* key : {"map", "resolution", "height_scale", "mask", "min_distance", "seed"}) {
+    const auto value = [&](const ModelTrials& m) { return m.parameters.contains(key) ? m.parameters[key].dump() : "none"; };
+    if (value(first) != value(second)) {
+      c.fail(first.dir.string() + " and " + second.dir.string() + " are not on the same pairs (\"" + key + "\": " + value(first) +
+             " in --first, " + value(second) + " in --second)");
+    }
+  }
+}
+
+// The pairs finished in both experiments, in order, and each side's trial of them.
+struct ComparedPairs {
+  std::vector<std::size_t> ids;
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> ends;
+  std::vector<experiment::PathTrial> first, second;
+};
+
+ComparedPairs compared_pairs(const ModelTrials& first, const ModelTrials& second) {
+  // Read only: either may be running.
+  const auto a = experiment::PairStore::reader(first.dir / "pairs"), b = experiment::PairStore::reader(second.dir / "pairs");
+  ComparedPairs out;
+  const std::size_t n = std::min(first.parameters["pairs"].get<std::size_t>(), second.parameters["pairs"].get<std::size_t>());
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto ra = a.load(i, sim::failure_names), rb = b.load(i, sim::failure_names);
+    if (!ra || !rb) continue;
+    if (ra->start != rb->start || ra->goal != rb->goal) {
+      throw Error(a.file(i).string() + " and " + b.file(i).string() + " hold other starts or goals: not the same pairs");
+    }
+    out.ids.push_back(i), out.ends.emplace_back(ra->start, ra->goal);
+    out.first.push_back(trial_of(a, i, *ra, first.model)), out.second.push_back(trial_of(b, i, *rb, second.model));
+  }
+  if (out.ids.empty()) {
+    throw Error("no pair has finished in both " + first.dir.string() + " and " + second.dir.string() + ": nothing to compare yet");
+  }
+  return out;
+}
+
+// What one side did over the compared pairs, as JSON and as one printed line.
+nlohmann::json side_report(const ModelTrials& m, std::span<const experiment::PathTrial> trials, const std::string& label_suffix) {
+  std::size_t solved = 0, succeeded = 0;
+  double predicted = 0;
+  for (const auto& t : trials) {
+    if (!t.solved) continue;
+    ++solved, succeeded += t.run.success(), predicted += experiment::predicted_path_success(t);
+  }
+  const auto per_solved = [&](double x) { return solved ? nlohmann::json(x / double(solved)) : nlohmann::json(nullptr); };
+  std::cout << m.label() << label_suffix << ": " << solved << " of " << trials.size() << " pairs solved";
+  if (solved) {
+    std::cout << ", executed success " << 100.0 * double(succeeded) / double(solved) << "% (predicted "
+              << 100.0 * predicted / double(solved) << "%)";
+  }
+  std::cout << "\n";
+  nlohmann::json j{{"experiment", m.dir.string()}, {"model", m.model}, {"setup", m.parameters["setup"]}, {"solved", solved},
+                   {"executed_success_rate", per_solved(double(succeeded))}, {"mean_predicted_path_success", per_solved(predicted)}};
+  // What this side planned with, so that the file says what was compared.
+  for (const char* key : {"weights", "planning_seconds", "planning_iterations", "planning_clock", "steering", "duration_weight"}) {
+    if (m.parameters.contains(key)) j[key] = m.parameters[key];
+  }
+  if (m.model == "geometric") j["baseline_parameters"] = m.parameters["baseline_parameters"];
+  return j;
+}
+
+// Both sides and how they compare, over the trials `first` and `second` of the same pairs.
+nlohmann::json comparison(const ModelTrials& a, const ModelTrials& b, std::span<const experiment::PathTrial> first,
+                          std::span<const experiment::PathTrial> second, const std::string& label_suffix) {
+  nlohmann::json j{{"first", side_report(a, first, label_suffix)}, {"second", side_report(b, second, label_suffix)}};
+  j["both_solved"] = both_solved_report(experiment::paired_success(first, second), {"first", a.label()}, {"second", b.label()},
+                                        label_suffix);
+  return j;
+}
+
+}  // namespace
+
+Command compare_command() {
+  Command c("experiment compare",
+            "Compares two models on the same start/goal pairs, pair by pair.\n"
+            "The two experiments of lmp experiment paths must share their map, mask, minimum distance\n"
+            "and seed (e.g. rover-se2 against its fixed-heading ablation, or two --duration-weight\n"
+            "values), or be one experiment's two models. Over the pairs finished in both: each side's\n"
+            "solved pairs, executed success and mean predicted path success; on the pairs both solve,\n"
+            "each side's executed successes, the pairs where only one succeeded and an exact sign\n"
+            "test; the same on spawnable ground.");
+  c.required("first", "DIR[:MODEL]", "an experiment's directory and its model (cnn or geometric; default cnn)")
+      .required("second", "DIR[:MODEL]", "the other")
+      .option("out", "FILE.json", "also write the comparison as JSON");
+  spawn_tilt_option(c);
+  return c;
+}
+
+int run_compare(const Command& c) {
+  [[maybe_unused]] const double max_tilt = spawn_tilt_of(c);
+  const ModelTrials first = model_trials_of(c, "first"), second = model_trials_of(c, "second");
+  check_same_pairs(c, first, second);
+  const ComparedPairs pairs = compared_pairs(first, second);
+  std::cout << "compared " << pairs.ids.size() << " pairs finished in both\n";
+  nlohmann::json report = comparison(first, second, pairs.first, pairs.second, "");
+  report["pairs"] = pairs.ids.size();
+  report["compared_pairs"] = pairs.ids;
+#ifdef LMP_HAVE_MUJOCO
+  const Heightmap map = [&] {
+    try {
+      return map_of(first.parameters);
+    } catch (const Error& e) {
+      throw Error(std::string(e.what()) + " (the map of " + (first.dir / "pairs" / "parameters.json").string() + ")");
+    }
+  }();
+  sim::RoverSimulator simulator(map, rover_parameters(first.parameters["setup"].get<std::string>()));
+  const auto store = experiment::PairStore::reader(first.dir / "pairs");
+  std::vector<experiment::PathTrial> kept_first, kept_second;
+  nlohmann::json kept = nlohmann::json::array();  // as in experiment.json: the pairs' numbers
+  ProgressBar bar("spawn tilts", pairs.ids.size());
+  for (std::size_t k = 0; k < pairs.ids.size(); ++k, bar.add(1)) {
+    const auto& [start, goal] = pairs.ends[k];
+    if (!experiment::on_spawnable_ground(spawn_tilts_of(simulator, store, pairs.ids[k], start, goal), max_tilt)) continue;
+    kept_first.push_back(pairs.first[k]), kept_second.push_back(pairs.second[k]), kept.push_back(pairs.ids[k]);
+  }
+  bar.finish();
+  nlohmann::json spawnable = comparison(first, second, kept_first, kept_second,
+                                        " on spawnable ground (" + std::to_string(kept.size()) + " pairs)");
+  spawnable["max_tilt_degrees"] = max_tilt;
+  spawnable["pairs"] = kept;
+  report["on_spawnable_ground"] = spawnable;
+#else
+  report["on_spawnable_ground"] = nullptr;
+  std::cout << "no comparison on spawnable ground: it needs the rover simulator, and this lmp was built without MuJoCo\n";
+#endif
+  if (c.is_set("out")) {
+    write_json(c.text("out"), report);
+    std::cout << "wrote " << c.text("out") << "\n";
   }
   return 0;
 }

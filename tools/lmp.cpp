@@ -180,6 +180,7 @@ const std::vector<Entry>& commands() {
       {lmp::cli::train_command, lmp::cli::run_train},     {lmp::cli::eval_command, lmp::cli::run_eval},
       {lmp::cli::weights_command, lmp::cli::run_weights}, {lmp::cli::execute_command, lmp::cli::run_execute},
       {lmp::cli::experiment_command, lmp::cli::run_experiment}, {lmp::cli::merge_command, lmp::cli::run_merge},
+      {lmp::cli::compare_command, lmp::cli::run_compare},
       {lmp::cli::door_command, lmp::cli::run_door},
       {lmp::cli::baseline_command, lmp::cli::run_baseline}};
   return list;

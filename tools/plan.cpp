@@ -8,7 +8,6 @@
 #include <iostream>
 #include <memory>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 #include <lmp/cost/edge_costs.hpp>
@@ -19,7 +18,6 @@
 #include <lmp/nn/weights.hpp>
 #include <lmp/planner/rrt.hpp>
 #include <lmp/planner/rrt_star.hpp>
-#include <lmp/space/travel_heading.hpp>
 #include <lmp/planner/sst.hpp>
 #include <lmp/terrain/heightmap_io.hpp>
 #include <lmp/viz/plan_picture.hpp>
@@ -101,16 +99,9 @@ std::shared_ptr<const Net> load_network(const Command& c) {
 // heading of arrival.
 template <class Setup>
 int plan_rover(const Command& c, std::shared_ptr<const Heightmap> map, const Query& q) {
-  constexpr bool se2 = std::is_same_v<typename Setup::Space, TravelHeadingSpace<double>>;
   const double range = c.positive("range");
   const auto net = load_network<typename Setup::Net>(c);
-  const typename Setup::Model model = [&] {
-    if constexpr (se2) {
-      return typename Setup::Model(net, map, Setup::geometry);
-    } else {
-      return typename Setup::Model(net, map, Setup::geometry, {.heading = q.start.theta});
-    }
-  }();
+  const typename Setup::Model model = rover_model<Setup>(net, map, q.start.theta);
   const Box<double, 2> inside = rover_planning_box(*map);
   for (const auto& [p, what] : {std::pair{q.start.position(), "start"}, std::pair{q.goal.position(), "goal"}}) {
     if (!inside.contains(p)) {
@@ -124,14 +115,14 @@ int plan_rover(const Command& c, std::shared_ptr<const Heightmap> map, const Que
   const Goal<State> goal{rover_state<State>({q.goal.x, q.goal.y, 0}), q.tolerance};
   const auto pose = [&](const State& s) { return rover_pose(s, q.start.theta); };
   const std::string planner = c.is_set("planner") ? c.text("planner") : "rrtstar";
-  const RoverEdgeCost cost{duration_weight_of(c)};
+  const RiskAndDuration cost{duration_weight_of(c)};
   if (planner == "rrt") {
-    Rrt<typename Setup::Space, typename Setup::Model, RoverEdgeCost> rrt(
+    Rrt<typename Setup::Space, typename Setup::Model, RiskAndDuration> rrt(
         space, model, cost, {.range = range, .tau = q.tau, .seed = q.seed, .budget = q.budget});
     return finish(c, *map, q, rrt.solve(start, goal), rrt, pose);
   }
   if (planner == "rrtstar") {
-    RrtStar<typename Setup::Space, typename Setup::Model, RoverEdgeCost> rrt_star(
+    RrtStar<typename Setup::Space, typename Setup::Model, RiskAndDuration> rrt_star(
         space, model, cost, {.range = range, .tau = q.tau, .seed = q.seed, .budget = q.budget});
     return finish(c, *map, q, rrt_star.solve(start, goal), rrt_star, pose);
   }

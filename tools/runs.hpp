@@ -122,30 +122,14 @@ inline nlohmann::json budget_json(const Budget& b) {
   return j;
 }
 
-/// The rover planners' edge cost: the survival risk -log p (the paper's), plus `per_second`
-/// times the motion's predicted duration with --duration-weight, which makes a long detour cost
-/// more than the risk it avoids. Durations below 0 (or NaN) count as 0, so that costs stay
-/// non-negative.
-struct RoverEdgeCost {
-  double per_second = 0;
-  double operator()(const MotionEstimate& e, double length) const {
-    const double risk = SurvivalRisk{}(e, length);
-    return per_second > 0 ? risk + per_second * (e.duration > 0 ? e.duration : 0.0) : risk;
-  }
-};
-
-/// The largest --duration-weight: far past any use (-log p would no longer count), and small
-/// enough that a path's sum of costs stays finite.
-inline constexpr double max_duration_weight = 1e6;
-
 inline void duration_weight_option(Command& c) {
   c.option("duration-weight", "W", "rover, rover-se2: RRT* adds W per predicted second to each motion's -log p");
 }
 inline double duration_weight_of(const Command& c) {
   if (!c.is_set("duration-weight")) return 0;
   const double w = c.real("duration-weight");
-  if (!(w >= 0 && w <= max_duration_weight)) {
-    c.fail("--duration-weight must be in [0, " + std::to_string(int(max_duration_weight)) + "], got " + c.text("duration-weight"));
+  if (constexpr double max = RiskAndDuration::max_per_second; !(w >= 0 && w <= max)) {
+    c.fail("--duration-weight must be in [0, " + std::to_string(int(max)) + "], got " + c.text("duration-weight"));
   }
   return w;
 }
@@ -191,31 +175,6 @@ inline std::pair<std::size_t, std::size_t> shard_of(const Command& c) {
     c.fail("--shard needs i/n with 0 <= i < n <= 1000000, got '" + text + "'");
   }
   return {i, n};
-}
-
-/// Where rover plans may go: the map less RoverSetup::map_margin on every side.
-inline Box<double, 2> rover_planning_box(const Heightmap& map) {
-  const Eigen::Vector2d margin = Eigen::Vector2d::Constant(RoverSetup::map_margin);
-  return {map.origin() + margin, map.origin() + map.extent() - margin};
-}
-
-/// A rover pose as a state of its planning space (RoverSe2Setup: the pose itself; RoverSetup:
-/// its position), and back, a position being planned at the fixed `heading`.
-template <class State>
-State rover_state(const Pose2<double>& pose) {
-  if constexpr (std::is_same_v<State, Pose2<double>>) {
-    return pose;
-  } else {
-    return pose.position();
-  }
-}
-template <class State>
-Pose2<double> rover_pose(const State& state, double heading) {
-  if constexpr (std::is_same_v<State, Pose2<double>>) {
-    return state;
-  } else {
-    return {state.x(), state.y(), heading};
-  }
 }
 
 }  // namespace lmp::cli

@@ -96,6 +96,22 @@ TEST_CASE("pair store: an experiment grows to more pairs, keeping its finished o
   CHECK(PairStore::read_parameters(dir.path)["pairs"] == 5);
 }
 
+TEST_CASE("pair store: a reader reads another run's pairs and writes nothing") {
+  std::mt19937 g(4);
+  TempDir dir;
+  const PairStore writer(dir.path, {{"seed", 3}, {"pairs", 2}});
+  const PairResult r{{1, 2}, {3, 4}, {{"cnn", random_trial(g)}}};
+  writer.save(0, r, sim::failure_names);
+  const PairStore reader = PairStore::reader(dir.path);
+  CHECK(reader.missing(2) == std::vector<std::size_t>{1});
+  CHECK(pair_result_json(*reader.load(0, sim::failure_names), sim::failure_names) == pair_result_json(r, sim::failure_names));
+  CHECK_THROWS_WITH_AS(reader.save(1, r, sim::failure_names), doctest::Contains("opened read only"), Error);
+  CHECK_FALSE(reader.has(1));
+  // A directory without an experiment is refused, and not created.
+  CHECK_THROWS_WITH_AS(PairStore::reader(dir.path / "none"), doctest::Contains("no parameters.json"), Error);
+  CHECK_FALSE(std::filesystem::exists(dir.path / "none"));
+}
+
 TEST_CASE("pair results: malformed ones are named") {
   const auto error_of = [](const std::string& text) {
     try {

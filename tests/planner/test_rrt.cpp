@@ -88,6 +88,12 @@ TEST_CASE("edge costs: survival risk, duration, length, count and weighted sums"
   CHECK(lmp::EdgeCount{}(e, 0.3) == 1);
   const lmp::WeightedSum<lmp::SurvivalRisk, lmp::ExpectedDuration> mix{.weight_a = 2, .weight_b = 0.1};
   CHECK(mix(e, 0.3) == doctest::Approx(-2 * std::log(0.8) + 0.25));
+  // Risk plus a price per second; durations the regression puts below 0 (or NaN) cost nothing.
+  const lmp::RiskAndDuration risk_and_time{.per_second = 0.1};
+  CHECK(risk_and_time(e, 0.3) == doctest::Approx(-std::log(0.8) + 0.25));
+  CHECK(risk_and_time({0.8, -1}, 0.3) == doctest::Approx(-std::log(0.8)));
+  CHECK(risk_and_time({0.8, std::nan("")}, 0.3) == doctest::Approx(-std::log(0.8)));
+  CHECK(lmp::RiskAndDuration{}({0.8, std::nan("")}, 0.3) == lmp::SurvivalRisk{}(e, 0.3));
   // Risk is additive: the sum over a path is minus the log of the product of probabilities.
   CHECK(lmp::SurvivalRisk{}({0.9, 0}, 0) + lmp::SurvivalRisk{}({0.5, 0}, 0) == doctest::Approx(-std::log(0.45)));
 }

@@ -140,6 +140,38 @@ def test_plans_are_feasible_and_run_in_the_simulator():
         lmp.plan(rover, terrain, (np.nan, 1.0, 0.0), (2.5, 2.5), iterations=10)
 
 
+def test_rover_se2_plans_poses_with_their_arrival_headings():
+    net = lmp.Network("rover-se2", os.path.join(MODELS, "rover-se2.safetensors"))
+    terrain = lmp.generate_terrain("bumps", size=4, cells=200, max_height=0.1, seed=3)
+    start, goal = (1.0, 1.0, 0.5), (2.5, 2.5)
+    r = lmp.plan(net, terrain, start, goal, iterations=300, seed=1)
+    assert r["solved"] and len(r["p_success"]) >= 3, r
+    s = r["states"]
+    assert np.allclose(s[0], start) and np.hypot(*(s[-1, :2] - goal)) <= 0.3  # the setup's goal tolerance
+    step = np.diff(s[:, :2], axis=0)
+    turn = s[1:, 2] - np.arctan2(step[:, 1], step[:, 0])  # each node arrives heading along its motion
+    assert np.abs(np.angle(np.exp(1j * turn))).max() < 1e-9
+    # Every estimate is the network's for the patch at the motion's start pose and the target in
+    # that pose's frame (the start's own heading for the first motion, not a fixed one).
+    c, sn = np.cos(s[:-1, 2]), np.sin(s[:-1, 2])
+    local = np.stack([c * step[:, 0] + sn * step[:, 1], -sn * step[:, 0] + c * step[:, 1]], axis=1)
+    y = net.predict(lmp.patches(terrain, s[:-1], "rover-se2"), local.astype(np.float32))
+    assert np.allclose(y[:, 0], r["p_success"], atol=1e-5) and np.allclose(y[:, 1], r["regression"], atol=1e-4)
+    assert min(r["p_success"]) > 0.5  # tau
+    assert np.isclose(r["cost"], -np.log(r["p_success"]).sum())
+    # duration_weight adds that much per predicted second to each motion's -log p.
+    w = lmp.plan(net, terrain, start, goal, iterations=300, seed=1, duration_weight=0.5)
+    assert w["solved"]
+    assert np.isclose(w["cost"], sum(-np.log(p) + 0.5 * max(t, 0) for p, t in zip(w["p_success"], w["regression"])))
+    for bad in (-1.0, np.nan, 1e7):
+        with pytest.raises(ValueError, match="duration_weight must be in"):
+            lmp.plan(net, terrain, start, goal, iterations=10, duration_weight=bad)
+    door = lmp.read_heightmap(os.path.join(ROOT, "maps", "door.png"), 0.00625, height_scale=0.2)
+    with pytest.raises(ValueError, match="duration_weight is for the rover setups"):
+        lmp.plan(lmp.Network("diffdrive", os.path.join(MODELS, "diffdrive.safetensors")), door, (1.5, 4.0, 0.0), (4.0, 2.0),
+                 iterations=10, duration_weight=1.0)
+
+
 @pytest.mark.skipif(not hasattr(lmp, "simulate_rover"), reason="the module was built without MuJoCo")
 def test_rover_runs_in_mujoco():
     # On flat ground the rover reaches two waypoints 40 cm apart, ending within 5 cm of each;

@@ -452,6 +452,92 @@ assert both["geometric_succeeded"] == sum(g for _, g in runs)
 assert both["only_cnn"] == sum(c and not g for c, g in runs) and both["only_geometric"] == sum(g and not c for c, g in runs)
 assert 0 < both["sign_test_p"] <= 1
 PY
+# lmp experiment compare: two experiments on the same pairs, or one's two models, against a
+# recount from the pair files (the sign test from binomial coefficients).
+compare() { "$lmp" experiment compare "$@"; }
+expect_success "compare help" compare --help
+grep -q -- "--second" "$dir/out" && ok || bad "compare help lists --second"
+expect_success "compare: rover-se2 against the fixed heading" compare --first "$dir/exp-se2" --second "$dir/exp" --out "$dir/cmp1.json"
+expect_success "compare: one experiment's two models" compare --first "$dir/exp:cnn" --second "$dir/exp:geometric" --out "$dir/cmp2.json"
+expect_success "compare: 4 pairs against 2" compare --first "$dir/e4" --second "$dir/exp-se2" --out "$dir/cmp3.json"
+grep -q "compared 2 pairs finished in both" "$dir/out" && ok || bad "compare: the pairs finished in both ($(cat "$dir/out"))"
+expect_success "compare: a shard's pairs 1 and 3 against all 4" compare --first "$dir/e4s1" --second "$dir/e4"
+grep -q "compared 2 pairs finished in both" "$dir/out" && grep -qE "e4s1:cnn: [0-2] of 2 pairs solved" "$dir/out" && ok ||
+  bad "compare: only the pairs finished in both, each side printed ($(cat "$dir/out"))"
+expect_success "compare: --spawn-tilt 13" compare --first "$dir/e4" --second "$dir/e4g" --spawn-tilt 13 --out "$dir/cmp4.json"
+expect_success "compare: a baseline against another experiment" compare --first "$dir/exp:geometric" --second "$dir/exp-se2" --out "$dir/cmp5.json"
+rm -rf "$dir/ex:30" && cp -r "$dir/exp" "$dir/ex:30"  # a directory whose name holds the colon
+expect_success "compare: a directory with a colon" compare --first "$dir/ex:30" --second "$dir/exp-se2"
+"$lmp_python" - "$dir" <<'PY' && ok || bad "compare: the counts and the sign test of a recount, over all pairs and on spawnable ground"
+import json, math, os, sys
+d = sys.argv[1]
+def pairs(exp):
+    return {int(f[5:11]): json.load(open(f"{d}/{exp}/pairs/{f}")) for f in os.listdir(f"{d}/{exp}/pairs") if f.startswith("pair-")}
+# The pairs on spawnable ground: the ends' tilts from an experiment's report, the rule recounted.
+def spawnable_of(exp, max_tilt):
+    listed = json.load(open(f"{d}/{exp}/experiment.json"))["start_goal_pairs"]
+    return {i for i, p in enumerate(listed) if max(p["start_tilt_degrees"], p["goal_tilt_degrees"]) <= max_tilt}
+def check(name, a, ma, b, mb, spawnable=spawnable_of("exp", 20)):  # exp: the first pairs of them all
+    r = json.load(open(f"{d}/{name}"))
+    pa, pb = pairs(a), pairs(b)
+    ids = sorted(set(pa) & set(pb))
+    def side(p, m, kept):
+        solved = [p[i]["trials"][m] for i in kept if p[i]["trials"][m]["solved"]]
+        if not solved:
+            return 0, None, None
+        return (len(solved), sum(t["run"]["success"] for t in solved) / len(solved),
+                sum(math.prod(t["predicted_success"]) for t in solved) / len(solved))
+    def paired(kept):
+        runs = [(pa[i]["trials"][ma], pb[i]["trials"][mb]) for i in kept]
+        runs = [(x["run"]["success"], y["run"]["success"]) for x, y in runs if x["solved"] and y["solved"]]
+        only_a, only_b = sum(x and not y for x, y in runs), sum(y and not x for x, y in runs)
+        n, k = only_a + only_b, min(only_a, only_b)
+        p = 1.0 if 2 * k == n else min(1.0, 2 * sum(math.comb(n, i) for i in range(k + 1)) / 2**n)
+        return {"pairs": len(runs), "first_succeeded": sum(x for x, _ in runs), "second_succeeded": sum(y for _, y in runs),
+                "only_first": only_a, "only_second": only_b, "sign_test_p": p}
+    for report, kept in ((r, ids), (r["on_spawnable_ground"], [i for i in ids if i in spawnable])):
+        want, got = paired(kept), report["both_solved"]
+        assert set(got) == set(want) and all(math.isclose(got[k], want[k]) for k in want), (name, got, want)
+        for key, p, m in (("first", pa, ma), ("second", pb, mb)):
+            n, rate, predicted = side(p, m, kept)
+            g = report[key]
+            close = lambda x, y: x == y if y is None else math.isclose(x, y)
+            assert g["solved"] == n and close(g["executed_success_rate"], rate), (name, key, g)
+            assert close(g["mean_predicted_path_success"], predicted), (name, key, g)
+    assert r["pairs"] == len(ids) and r["compared_pairs"] == ids
+    assert r["on_spawnable_ground"]["pairs"] == [i for i in ids if i in spawnable]
+    return r
+one = check("cmp1.json", "exp-se2", "cnn", "exp", "cnn")
+assert one["first"]["setup"] == "rover-se2" and one["second"]["setup"] == "rover"
+assert one["first"]["weights"] and one["first"]["planning_iterations"] == 1000
+check("cmp2.json", "exp", "cnn", "exp", "geometric")
+assert check("cmp3.json", "e4", "cnn", "exp-se2", "cnn")["pairs"] == 2
+strict = check("cmp4.json", "e4", "cnn", "e4g", "cnn", spawnable_of("e4t", 13))  # e4t: e4's pairs, tilts listed
+assert strict["on_spawnable_ground"]["max_tilt_degrees"] == 13 and len(strict["on_spawnable_ground"]["pairs"]) < strict["pairs"]
+baseline = check("cmp5.json", "exp", "geometric", "exp-se2", "cnn")
+assert baseline["first"]["model"] == "geometric" and baseline["first"]["baseline_parameters"]
+PY
+expect_error "compare: other pairs" '"seed": 3 in --first, 0 in --second' compare --first "$dir/e4o" --second "$dir/exp"
+expect_error "compare: unknown model" "the model after ':' must be cnn or geometric, got 'lstm'" compare --first "$dir/exp:lstm" --second "$dir/exp"
+expect_error "compare: a mistyped directory with a colon" "got '31' (or no directory is called" compare --first "$dir/ex:31" --second "$dir/exp"
+expect_error "compare: one side twice" "--first and --second are both" compare --first "$dir/exp" --second "$dir/exp/:cnn"
+expect_error "compare: a malformed pair" "pair-000002.json.trials.cnn.solved: expected true or false" \
+  compare --first "$dir/e4s0" --second "$dir/e4"
+expect_error "compare: no baseline" "ran no geometric baseline" compare --first "$dir/exp-se2:geometric" --second "$dir/exp"
+expect_error "compare: not an experiment" "no parameters.json" compare --first "$dir/nothing" --second "$dir/exp"
+expect_error "compare: --spawn-tilt out of range" "--spawn-tilt must be in (0, 90] degrees" compare --first "$dir/exp" --second "$dir/exp" --spawn-tilt 95
+rm -rf "$dir/exp-moved" && cp -r "$dir/exp" "$dir/exp-moved"
+"$lmp_python" -c 'import json,sys; f=sys.argv[1]; p=json.load(open(f)); p["start"][0] += 0.01; json.dump(p, open(f, "w"))' "$dir/exp-moved/pairs/pair-000001.json"
+expect_error "compare: a pair with another start" "pair-000001.json hold other starts or goals: not the same pairs" \
+  compare --first "$dir/exp-moved" --second "$dir/exp"
+"$lmp_python" -c 'import json,sys; f=sys.argv[1]; p=json.load(open(f)); del p["trials"]["geometric"]; json.dump(p, open(f, "w"))' "$dir/ex:30/pairs/pair-000001.json"
+expect_error "compare: a pair without the trial" "pair-000001.json: has no trial of the geometric model" \
+  compare --first "$dir/ex:30:geometric" --second "$dir/exp"
+"$lmp_python" -c 'import json,sys; f=sys.argv[1]; p=json.load(open(f)); p["resolution"] = 0.03; json.dump(p, open(f, "w"))' "$dir/exp-moved/pairs/parameters.json"
+expect_error "compare: another resolution" '"resolution": 0.03 in --first, 0.02 in --second' compare --first "$dir/exp-moved" --second "$dir/exp"
+rm -rf "$dir/exp-moved" && cp -r "$dir/exp" "$dir/exp-moved"
+rm "$dir/exp-moved/pairs/pair-"*
+expect_error "compare: no pair finished in both" "no pair has finished in both" compare --first "$dir/exp-moved" --second "$dir/exp"
 echo '{"footprint_radius": 0.3, "success": [1, 2], "duration": [0, 0, 0]}' >"$dir/bad-geo.json"
 expect_error "experiment: malformed baseline" "\"success\" must be an array of 6 numbers" experiment --baseline "$dir/bad-geo.json"
 echo '{"footprint_radius": -1, "success": [1, 2, 3, 4, 5, 6], "duration": [0, 0, 0]}' >"$dir/bad-geo.json"

@@ -40,6 +40,20 @@ struct EdgeCount {
   double operator()(const MotionEstimate&, double) const { return 1; }
 };
 
+/// Survival risk plus `per_second` per predicted second: a path's cost trades its risk against
+/// its predicted duration. Negative or NaN durations count 0 (a regression's output is not
+/// bounded), so the cost stays non-negative; with per_second = 0 it is the survival risk exactly.
+struct RiskAndDuration {
+  /// The largest sensible price: far past any use (-log p would no longer count), and small
+  /// enough that a path's sum of costs stays finite.
+  static constexpr double max_per_second = 1e6;
+  double per_second = 0;
+  double operator()(const MotionEstimate& e, double length) const {
+    const double risk = SurvivalRisk{}(e, length);
+    return per_second > 0 ? risk + per_second * (e.duration > 0 ? e.duration : 0.0) : risk;
+  }
+};
+
 /// a A + b B for two edge costs, e.g. risk plus a duration penalty.
 template <EdgeCost A, EdgeCost B>
 struct WeightedSum {

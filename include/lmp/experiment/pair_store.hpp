@@ -65,6 +65,13 @@ class PairStore {
                 "); use another output directory, or the same options to resume it");
   }
 
+  /// `dir`'s pairs opened only to read them, so that they may be another run's while it runs:
+  /// creates nothing, and save() throws. \throws lmp::Error if `dir` holds no experiment.
+  static PairStore reader(std::filesystem::path dir) {
+    read_parameters(dir);
+    return PairStore(std::move(dir), ReadOnly{});
+  }
+
   /// The parameters stored in `dir`. \throws lmp::Error if there are none or they do not read.
   static nlohmann::json read_parameters(const std::filesystem::path& dir) {
     const auto file = dir / "parameters.json";
@@ -86,6 +93,7 @@ class PairStore {
   /// Stores a finished pair (safe from several threads for different pairs).
   template <class Names>
   void save(std::size_t pair, const PairResult& r, const Names& failure_names) const {
+    if (read_only_) throw Error(dir_.string() + ": opened read only, not to store pair " + std::to_string(pair));
     lmp::detail::write_file_atomically(file(pair), pair_result_json(r, failure_names).dump() + "\n");
   }
 
@@ -123,7 +131,11 @@ class PairStore {
     return stored;
   }
 
+  struct ReadOnly {};
+  PairStore(std::filesystem::path dir, ReadOnly) : dir_(std::move(dir)), read_only_(true) {}
+
   std::filesystem::path dir_;
+  bool read_only_ = false;
 };
 
 }  // namespace lmp::experiment

@@ -30,6 +30,13 @@ struct PathTrial {
   sim::PlanRun run;
 };
 
+/// The trial's predicted path success: the product of its motions' (1 for an empty plan).
+inline double predicted_path_success(const PathTrial& t) {
+  double p = 1;
+  for (const double e : t.predicted_success) p *= e;
+  return p;
+}
+
 /// The position of a state, for pictures: the state itself for points of the plane, else its
 /// position().
 template <class State>
@@ -114,9 +121,7 @@ inline PathReport analyse(const std::vector<PathTrial>& trials) {
     ++r.solved;
     r.succeeded += t.run.success();
     if (t.run.success()) executed_time += t.run.duration();
-    double p = 1;
-    for (const double e : t.predicted_success) p *= e;
-    r.path_predicted.push_back(p);
+    r.path_predicted.push_back(predicted_path_success(t));
     path_ok.push_back(t.run.success());
     std::vector<bool> ran_ok;
     std::vector<double> ran_duration;
@@ -171,10 +176,8 @@ nlohmann::json report_json(const PathReport& r, const std::vector<PathTrial>& tr
     if (t.solved) {
       nlohmann::json path = nlohmann::json::array();
       for (const auto& q : t.path) path.push_back({q.x(), q.y()});
-      double p = 1;
-      for (const double e : t.predicted_success) p *= e;
       j["path"] = path;
-      j["predicted_success"] = p;
+      j["predicted_success"] = predicted_path_success(t);
       j["run"] = run_json(t.run, failure_names);
     }
     paths.push_back(j);

@@ -3,15 +3,19 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <span>
 #include <string_view>
+#include <type_traits>
 
 #include <lmp/model/cnn_model.hpp>
 #include <lmp/model/encodings.hpp>
 #include <lmp/model/setup.hpp>
 #include <lmp/nn/architectures.hpp>
 #include <lmp/sim/failure.hpp>
+#include <lmp/space/bounds.hpp>
 #include <lmp/space/r2.hpp>
+#include <lmp/space/se2.hpp>
 #include <lmp/space/travel_heading.hpp>
 #include <lmp/terrain/patch.hpp>
 
@@ -63,5 +67,42 @@ struct RoverSe2Setup : RoverSetup {
 };
 
 static_assert(RobotSetup<RoverSe2Setup>);
+
+/// Where rover plans may go: the map less RoverSetup::map_margin on every side.
+inline Box<double, 2> rover_planning_box(const Heightmap& map) {
+  const Eigen::Vector2d margin = Eigen::Vector2d::Constant(RoverSetup::map_margin);
+  return {map.origin() + margin, map.origin() + map.extent() - margin};
+}
+
+/// A rover setup's model of `net` on `map`: RoverSe2Setup's estimates each motion from its
+/// start pose, RoverSetup's every motion at the fixed `heading`.
+template <class Setup>
+typename Setup::Model rover_model(std::shared_ptr<const typename Setup::Net> net, std::shared_ptr<const Heightmap> map,
+                                  double heading) {
+  if constexpr (std::is_same_v<typename Setup::Space::State, Pose2<double>>) {
+    return typename Setup::Model(std::move(net), std::move(map), Setup::geometry);
+  } else {
+    return typename Setup::Model(std::move(net), std::move(map), Setup::geometry, {.heading = heading});
+  }
+}
+
+/// A rover pose as a state of its planning space (RoverSe2Setup: the pose itself; RoverSetup:
+/// its position), and back, a position being planned at the fixed `heading`.
+template <class State>
+State rover_state(const Pose2<double>& pose) {
+  if constexpr (std::is_same_v<State, Pose2<double>>) {
+    return pose;
+  } else {
+    return pose.position();
+  }
+}
+template <class State>
+Pose2<double> rover_pose(const State& state, double heading) {
+  if constexpr (std::is_same_v<State, Pose2<double>>) {
+    return state;
+  } else {
+    return {state.x(), state.y(), heading};
+  }
+}
 
 }  // namespace lmp
