@@ -77,8 +77,14 @@ set_tests_properties("nn: mismatched layers do not compile" PROPERTIES
                      PASS_REGULAR_EXPRESSION "output shape differs from the next layer's input shape")
 
 if(TARGET lmp_cli)
-  # In two parts, which run side by side: under the sanitizers the whole takes 19 minutes.
-  foreach(part 1 2)
+  # In parts, which run side by side. The README's figures of the shipped models come from two
+  # full-data runs that take over 15 minutes under the sanitizers and check no code the other
+  # parts miss, so they run in the plain build only.
+  set(cli_parts 1 2)
+  if(NOT LMP_SANITIZE)
+    list(APPEND cli_parts figures)
+  endif()
+  foreach(part IN LISTS cli_parts)
     add_test(NAME "tools: lmp command line, part ${part}" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_cli.sh
                                                           $<TARGET_FILE:lmp_cli> ${LMP_DEBIAN_PYTHON} ${part})
     set_tests_properties("tools: lmp command line, part ${part}" PROPERTIES SKIP_RETURN_CODE ${LMP_SKIP_RETURN_CODE})

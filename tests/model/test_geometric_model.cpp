@@ -2,8 +2,11 @@
 // Copyright (c) 2026 the lmp authors
 #include <doctest/doctest.h>
 
+#include <Eigen/Cholesky>
+#include <array>
 #include <cmath>
 #include <memory>
+#include <utility>
 
 #include <lmp/model/geometric_model.hpp>
 #include <lmp/random.hpp>
@@ -27,7 +30,7 @@ TEST_CASE("traversability: a plane's slope exactly, no roughness, steps of one c
   for (const Eigen::Vector2d& p : {Eigen::Vector2d(2, 2), Eigen::Vector2d(0.05, 3.9)}) {  // inside, and at the border
     const auto [slope, roughness, step] = maps.at(p);
     CHECK(slope == doctest::Approx(std::atan(std::hypot(0.2, 0.1))).epsilon(1e-4));
-    CHECK(roughness == doctest::Approx(0).scale(1e-3));
+    CHECK(roughness < 1e-7);  // the float heights' rounding alone: 1.7e-8 m at (2, 2) by least squares in numpy
     CHECK(step == doctest::Approx(0.2 * 0.02).epsilon(1e-3));  // the steeper neighbour
   }
 }
@@ -46,6 +49,67 @@ TEST_CASE("traversability: a 10 cm step is seen within the footprint radius of i
   CHECK(f[4] == doctest::Approx(0));
   CHECK(lmp::geometric_features(maps, {1.5, 2, 0}, {1.5, 1.5})[4] == doctest::Approx(M_PI / 2));
   CHECK_THROWS_AS(lmp::TraversabilityMaps(step_map, 0.001), lmp::Error);
+}
+
+// The traversability maps by brute force over every cell of the disc: the reference of the
+// span sums that TraversabilityMaps computes.
+namespace {
+std::array<lmp::HeightArray, 3> brute_force_maps(const lmp::HeightArray& h, double res, int k) {
+  const Eigen::Index rows = h.rows(), cols = h.cols();
+  std::array<lmp::HeightArray, 3> out{lmp::HeightArray(rows, cols), lmp::HeightArray(rows, cols), lmp::HeightArray(rows, cols)};
+  const auto at = [&](Eigen::Index r, Eigen::Index c) { return r < 0 || c < 0 || r >= rows || c >= cols ? NAN : h(r, c); };
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    for (Eigen::Index c = 0; c < cols; ++c) {
+      Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+      double sum_z2 = 0, step = 0;
+      for (int dy = -k; dy <= k; ++dy) {
+        for (int dx = -k; dx <= k; ++dx) {
+          const float z = at(r + dy, c + dx);
+          if (dx * dx + dy * dy > k * k || std::isnan(z)) continue;
+          const Eigen::Vector3d a(1, dx * res, dy * res);
+          normal += a * a.transpose(), rhs += a * double(z), sum_z2 += double(z) * z;
+          for (const auto& [nr, nc] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+            const float n = at(r + dy + nr, c + dx + nc);
+            if (!std::isnan(n)) step = std::max(step, double(std::abs(n - z)));
+          }
+        }
+      }
+      const Eigen::Vector3d plane = normal.ldlt().solve(rhs);
+      out[0](r, c) = float(std::atan(std::hypot(plane[1], plane[2])));
+      out[1](r, c) = float(std::sqrt(std::max(0.0, sum_z2 - plane.dot(rhs)) / normal(0, 0)));
+      out[2](r, c) = float(step);
+    }
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE("traversability: every cell as the brute force over the disc gives it, borders included") {
+  lmp::Rng rng(7);
+  // Rough ground on a slope with a cliff, not square (rows and columns must not swap).
+  lmp::HeightArray h(47, 61);
+  for (Eigen::Index r = 0; r < h.rows(); ++r) {
+    for (Eigen::Index c = 0; c < h.cols(); ++c) {
+      h(r, c) = float(0.4 + 0.01 * double(c) - 0.004 * double(r) + 0.02 * lmp::uniform01(rng) + (c > 30 ? 0.15 : 0.0));
+    }
+  }
+  for (const double res : {0.02, 0.1, 0.3}) {  // disc radii of 15, 3 and 1 cells
+    const int k = int(std::round(0.3 / res));
+    const lmp::TraversabilityMaps maps(lmp::Heightmap(h, res), 0.3);
+    const auto want = brute_force_maps(h, res, k);
+    float worst[3] = {0, 0, 0};
+    for (Eigen::Index r = 0; r < h.rows(); ++r) {
+      for (Eigen::Index c = 0; c < h.cols(); ++c) {
+        const auto got = maps.at({(double(c) + 0.5) * res, (double(r) + 0.5) * res});
+        for (int i = 0; i < 3; ++i) worst[i] = std::max(worst[i], std::abs(float(got[std::size_t(i)]) - want[std::size_t(i)](r, c)));
+      }
+    }
+    INFO("radius ", k, " cells");
+    CHECK(worst[0] < 1e-6);  // slope, rad
+    CHECK(worst[1] < 1e-6);  // roughness, m
+    CHECK(worst[2] == 0);    // step: the same maximum
+  }
 }
 
 TEST_CASE("geometric fit: logistic regression recovers the weights that made the labels") {

@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
 # The lmp command line: the jobs work, and every bad input gets a one-line message naming the
 # problem, a non-zero exit, and leaves existing outputs untouched.
-# usage: test_cli.sh path/to/lmp [python3] [1|2]
+# usage: test_cli.sh path/to/lmp [python3] [1|2|figures]
 # Part 1 covers terrain, picture, predict, plan, execute and the experiments; part 2 collect,
-# train and eval; without a part, both. CTest runs the two side by side.
+# train and eval; "figures" recomputes the README's figures of the shipped models from the
+# bundled data; without a part, all three. CTest runs them side by side ("figures" not under the
+# sanitizers, where its two full-data runs alone take over 15 minutes and check no other code).
 set -u
 lmp=$1
 lmp_python=${2:-python3}
-part=${3:-both}
-[[ $part == 1 || $part == 2 || $part == both ]] || { echo "test_cli.sh: the part must be 1, 2 or both, got '$part'" >&2; exit 2; }
+part=${3:-all}
+[[ $part == 1 || $part == 2 || $part == figures || $part == all ]] ||
+  { echo "test_cli.sh: the part must be 1, 2, figures or all, got '$part'" >&2; exit 2; }
+in_part() { [[ $part == "$1" || $part == all ]]; }
 models=$(cd "$(dirname "$0")/../../models" && pwd)
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
@@ -20,17 +24,27 @@ ok() { passed=$((passed + 1)); }
 bad() { failed=$((failed + 1)); echo "FAILED: $*"; }
 skip() { skipped=$((skipped + 1)); echo "SKIPPED: $*"; }
 
+# With LMP_CLI_TIMES=FILE, each checked command's wall milliseconds and name are appended to FILE
+# (to balance the parts).
+timed() {
+  local what=$1; shift
+  local start=${EPOCHREALTIME/./} code=0
+  "$@" >"$dir/out" 2>"$dir/err" || code=$?
+  [[ -z ${LMP_CLI_TIMES:-} ]] || echo "$(((${EPOCHREALTIME/./} - start) / 1000)) ms $what" >>"$LMP_CLI_TIMES"
+  return $code
+}
+
 # expect_success DESCRIPTION COMMAND...
 expect_success() {
   local what=$1; shift
-  if "$@" >"$dir/out" 2>"$dir/err"; then ok; else bad "$what: exit $? ($(cat "$dir/err"))"; fi
+  if timed "$what" "$@"; then ok; else bad "$what: exit $? ($(cat "$dir/err"))"; fi
 }
 
 # expect_error DESCRIPTION MESSAGE-FRAGMENT COMMAND...: non-zero exit, one line on stderr
 # containing the fragment, no crash (exit codes above 125 mean a signal or sanitizer abort).
 expect_error() {
   local what=$1 fragment=$2; shift 2
-  "$@" >"$dir/out" 2>"$dir/err"
+  timed "$what" "$@"
   local code=$?
   local lines
   lines=$(wc -l <"$dir/err")
@@ -41,7 +55,7 @@ expect_error() {
   ok
 }
 
-if [[ $part != 2 ]]; then
+if in_part 1; then
 # --- the jobs work -------------------------------------------------------------------------
 expect_success "help" "$lmp" --help
 grep -q "terrain" "$dir/out" && ok || bad "help lists the terrain command"
@@ -291,8 +305,11 @@ assert table["motions"]["count"] == sum(len(p["run"]["segments"]) for p in cnn["
 PY
 [[ -s "$dir/exp/subpath-calibration.png" && -s "$dir/exp/paths.png" ]] && ok || bad "experiment wrote its pictures"
 # Resumable and sharded: a run killed with SIGKILL after its first finished pair, run again, and
-# two shards merged from their own directories give the bytes of one uninterrupted run.
-experiment4() { experiment --pairs 4 --threads 1 "$@"; }
+# two shards merged from their own directories give the bytes of one uninterrupted run. These
+# runs check what is kept, not what is planned: 300 iterations (a third of the time under the
+# sanitizers).
+four_pairs=(--pairs 4 --threads 1 --iterations 300)
+experiment4() { experiment "${four_pairs[@]}" "$@"; }
 expect_success "experiment paths, 4 pairs" experiment4 --out "$dir/e4"
 # The paper's rule for pairs: the report over those whose ends the rover settles on within
 # 20 degrees of level, the tilts listed per pair (a unit test checks them on planes).
@@ -330,7 +347,7 @@ for tilt in 0 91 nan; do
   expect_error "merge --spawn-tilt $tilt" "--spawn-tilt" "$lmp" experiment merge --out "$dir/e4t" --spawn-tilt "$tilt"
 done
 expect_error "experiment: --spawn-tilt out of range" "--spawn-tilt must be in (0, 90] degrees, got 95" experiment4 --spawn-tilt 95 --out "$dir/e4x"
-"$lmp" "${experiment_options[@]}" --pairs 4 --threads 1 --out "$dir/e4k" >/dev/null 2>&1 &
+"$lmp" "${experiment_options[@]}" "${four_pairs[@]}" --out "$dir/e4k" >/dev/null 2>&1 &
 victim=$!
 for _ in $(seq 3000); do [[ -e "$dir/e4k/pairs/pair-000000.json" ]] && break; sleep 0.1; done  # <= 5 min (sanitizers, the other part beside)
 kill -9 "$victim" 2>/dev/null; wait "$victim" 2>/dev/null
@@ -341,12 +358,12 @@ expect_success "experiment: the killed run resumes" experiment4 --out "$dir/e4k"
 grep -q "resuming: $finished pairs" "$dir/out" && ok || bad "experiment: the resumed run says what it kept ($(cat "$dir/out"))"
 cmp -s "$dir/e4/experiment.json" "$dir/e4k/experiment.json" && ok || bad "experiment: a resumed run reports what an uninterrupted one does"
 # Grown: a 2-pair experiment run again with 4 pairs keeps its 2 and reports as a 4-pair run.
-expect_success "experiment: 2 pairs, to grow" experiment --threads 1 --out "$dir/e4g"
+expect_success "experiment: 2 pairs, to grow" experiment4 --pairs 2 --out "$dir/e4g"
 expect_success "experiment: grown to 4 pairs" experiment4 --out "$dir/e4g"
 grep -q "resuming: 2 pairs" "$dir/out" && cmp -s "$dir/e4/experiment.json" "$dir/e4g/experiment.json" && ok ||
   bad "experiment: grown from 2 to 4 pairs, the report of a 4-pair run ($(cat "$dir/out"))"
 expect_error "experiment: fewer pairs than it holds" "holds an experiment of 4 pairs, more than the 3 asked for" \
-  experiment --pairs 3 --threads 1 --out "$dir/e4g"
+  experiment4 --pairs 3 --out "$dir/e4g"
 expect_success "experiment: shard 0/2" experiment4 --shard 0/2 --out "$dir/e4s0"
 grep -q "2 of 4 pairs finished" "$dir/out" && [[ ! -e "$dir/e4s0/experiment.json" ]] && ok || bad "experiment: a shard alone writes no report ($(cat "$dir/out"))"
 # While an experiment runs, --partial reports on its finished pairs: the counts are those of the
@@ -381,7 +398,7 @@ expect_error "experiment: malformed shard" "--shard needs i/n with 0 <= i < n" e
 expect_error "merge: not an experiment" "no parameters.json" "$lmp" experiment merge --out "$dir/nothing"
 mkdir -p "$dir/e4none/pairs" && cp "$dir/e4s0/pairs/parameters.json" "$dir/e4none/pairs/"
 expect_error "merge --partial: no finished pair" "has finished yet: nothing to report" "$lmp" experiment merge --out "$dir/e4none" --partial
-expect_success "experiment: shard 0/2 of another seed" experiment --pairs 4 --seed 3 --shard 0/2 --out "$dir/e4o"
+expect_success "experiment: shard 0/2 of another seed" experiment4 --seed 3 --shard 0/2 --out "$dir/e4o"
 expect_error "merge: another experiment's shard" "holds the pairs of another experiment" "$lmp" experiment merge --out "$dir/e4o" --from "$dir/e4s1"
 expect_error "merge: empty directory name" "--from needs directories separated by commas" "$lmp" experiment merge --out "$dir/e4" --from "$dir/e4s1,"
 echo '{"start": [1, 1], "goal": [2, 2], "trials": {"cnn": {"solved": "yes"}}}' >"$dir/e4s0/pairs/pair-000002.json"
@@ -426,18 +443,8 @@ expect_success "experiment door, 2 plans" door
   "$dir/door/door.json" && ok || bad "door.json holds the trials, both executions and the sides; 10,000 iterations solve both plans through the door"
 expect_error "experiment door: start off the map" "must lie on the map" door --start 9,1,0
 expect_error "experiment door: malformed door" "--door needs 2 comma-separated numbers" door --door 1
-expect_success "baseline fits on the rover data" "$lmp" baseline --data "$models/../data/rover" --out "$dir/geo.json"
-# The README's baseline figures: evaluation AUC 0.907, ECE 0.056, duration MAE 0.93 s.
-"$lmp_python" -c 'import re,sys; m=re.search(r"evaluation: 7500 motions: AUC ([0-9.]+), ECE ([0-9.]+), duration MAE ([0-9.]+) s", open(sys.argv[1]).read()); auc,ece,mae=map(float,m.groups()); sys.exit(not (round(auc,3)==0.907 and round(ece,3)==0.056 and round(mae,2)==0.93))' \
-  "$dir/out" && ok || bad "baseline reports the README's evaluation figures ($(cat "$dir/out"))"
 rm -rf "$dir/exp"
-# The README's figures of the shipped rover model on the evaluation terrains.
-rm -f "$dir/rover-eval.json"
-expect_success "eval the shipped rover model" "$lmp" eval --weights "$models/rover.safetensors" --data "$models/../data/rover" \
-  --split evaluation --out "$dir/rover-eval.json"
-"$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); sys.exit(not (r["motions"] == 7500 and round(r["auc"], 3) == 0.909 and round(r["ece"], 3) == 0.020 and round(100 * r["precision"], 1) == 90.3 and round(100 * r["recall"], 1) == 92.9 and round(r["regression_mae"], 2) == 0.71))' \
-  "$dir/rover-eval.json" && ok || bad "the shipped rover model has the README's evaluation figures ($(cat "$dir/out"))"
-expect_success "experiment with the baseline" experiment --baseline "$dir/geo.json"
+expect_success "experiment with the baseline" experiment --baseline "$models/rover-geometric.json"
 "$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert len(r["geometric"]["paths"]) == len(r["cnn"]["paths"]) == 2 and r["cnn"]["solved"] == r["geometric"]["solved"] == 2' \
   "$dir/exp/experiment.json" && ok || bad "the experiment reports both models on the same pairs, all solved"
 "$lmp_python" - "$dir/exp/experiment.json" <<'PY' && ok || bad "experiment: the two models on the pairs both solve"
@@ -546,7 +553,7 @@ expect_error "baseline: unknown split" "--split must be train, validation or eva
 cmp -s "$dir/p2.png" "$dir/keep.png" && ok || bad "a failed command left the existing output untouched"
 fi
 
-if [[ $part != 1 ]]; then
+if in_part 2; then
 # --- lmp collect ---------------------------------------------------------------------------
 collect() { "$lmp" collect --setup diffdrive --terrains 3 --motions 2500 --chunk 500 --seed 4 "$@"; }
 expect_success "collect, 1 thread" collect --threads 1 --out "$dir/ds1"
@@ -604,6 +611,11 @@ assert (gap[~ok] > 0.0499).all(), gap[~ok]  # a failed motion ended short of its
 PY
   expect_success "train rover-se2" "$lmp" train --data "$dir/se2-data" --setup rover-se2 --epochs 1 --out "$dir/se2.safetensors"
   expect_success "eval rover-se2" "$lmp" eval --weights "$dir/se2.safetensors" --data "$dir/se2-data" --out "$dir/se2-eval.json"
+  # The baseline's fit on a small dataset (the figures part fits the bundled one): a model that
+  # lmp experiment reads back.
+  expect_success "baseline fits a rover-se2 dataset" "$lmp" baseline --data "$dir/se2-data" --out "$dir/se2-geo.json"
+  "$lmp_python" -c 'import json,math,sys; r=json.load(open(sys.argv[1])); assert len(r["success"]) == 6 and len(r["duration"]) == 3 and all(map(math.isfinite, r["success"] + r["duration"])) and r["data"].endswith("se2-data")' \
+    "$dir/se2-geo.json" && ok || bad "baseline: the fitted model holds 6 + 3 finite parameters ($(cat "$dir/out"))"
   expect_error "collect rover-se2: terrains not whole rounds" "use a multiple of 11" "$lmp" collect --setup rover-se2 \
     --terrains 40 --motions 22 --out "$dir/se2-bad"
   expect_error "collect rover-se2: another dataset" "holds a different dataset" "$lmp" collect --setup rover-se2 \
@@ -699,6 +711,25 @@ PY
 expect_error "eval: unknown precision" "--precision must be fp32 or bf16, got 'int4'" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --precision int4 --out "$dir/r.json"
 expect_error "eval: unknown split" "--split must be" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --split test --out "$dir/r.json"
 expect_error "eval: tau 1" "--tau must lie in (0, 1)" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --tau 1 --out "$dir/r.json"
+fi
+if in_part figures; then
+# --- the README's figures of the shipped models ----------------------------------------------
+expect_success "baseline fits on the rover data" "$lmp" baseline --data "$models/../data/rover" --out "$dir/geo.json"
+# The README's baseline figures: evaluation AUC 0.907, ECE 0.056, duration MAE 0.93 s.
+"$lmp_python" -c 'import re,sys; m=re.search(r"evaluation: 7500 motions: AUC ([0-9.]+), ECE ([0-9.]+), duration MAE ([0-9.]+) s", open(sys.argv[1]).read()); auc,ece,mae=map(float,m.groups()); sys.exit(not (round(auc,3)==0.907 and round(ece,3)==0.056 and round(mae,2)==0.93))' \
+  "$dir/out" && ok || bad "baseline reports the README's evaluation figures ($(cat "$dir/out"))"
+"$lmp_python" - "$dir/geo.json" "$models/rover-geometric.json" <<'PY' && ok || bad "baseline: the fit gives the shipped baseline's parameters"
+import json, math, sys
+fit, shipped = (json.load(open(f)) for f in sys.argv[1:])
+for key in ("success", "duration"):
+    assert all(math.isclose(a, b, rel_tol=1e-6, abs_tol=1e-9) for a, b in zip(fit[key], shipped[key], strict=True)), (key, fit[key], shipped[key])
+PY
+# The README's figures of the shipped rover model on the evaluation terrains.
+rm -f "$dir/rover-eval.json"
+expect_success "eval the shipped rover model" "$lmp" eval --weights "$models/rover.safetensors" --data "$models/../data/rover" \
+  --split evaluation --out "$dir/rover-eval.json"
+"$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); sys.exit(not (r["motions"] == 7500 and round(r["auc"], 3) == 0.909 and round(r["ece"], 3) == 0.020 and round(100 * r["precision"], 1) == 90.3 and round(100 * r["recall"], 1) == 92.9 and round(r["regression_mae"], 2) == 0.71))' \
+  "$dir/rover-eval.json" && ok || bad "the shipped rover model has the README's evaluation figures ($(cat "$dir/out"))"
 fi
 find "$dir" -name '*.tmp-*' | grep -q . && bad "a temporary file was left behind" || ok
 

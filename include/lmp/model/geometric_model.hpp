@@ -44,32 +44,78 @@ class TraversabilityMaps {
         local_step(r, c) = d;
       }
     }
+    // The disc's sums from each of its rows' spans: per map row, prefix sums of z, column * z
+    // and z^2, and a table of maxima over power-of-two runs of local_step, so that a cell costs
+    // O(k) instead of O(k^2) (the brute force over the disc is the unit test's reference).
+    using Wide = long double;
+    const Eigen::Index stride = cols + 1;
+    std::vector<Wide> sum_z(std::size_t(rows * stride)), sum_cz(sum_z.size()), sum_zz(sum_z.size());
+    int levels = 1;
+    while ((2 << (levels - 1)) <= 2 * k + 1) ++levels;
+    std::vector<float> run_max(std::size_t(levels * rows * cols));
+    const auto run = [&](int level, Eigen::Index r, Eigen::Index c) -> float& {
+      return run_max[std::size_t((level * rows + r) * cols + c)];
+    };
+    for (Eigen::Index r = 0; r < rows; ++r) {
+      Wide* z = sum_z.data() + r * stride;
+      Wide* cz = sum_cz.data() + r * stride;
+      Wide* zz = sum_zz.data() + r * stride;
+      for (Eigen::Index c = 0; c < cols; ++c) {
+        const Wide v = h(r, c);
+        z[c + 1] = z[c] + v, cz[c + 1] = cz[c] + Wide(c) * v, zz[c + 1] = zz[c] + v * v;
+        run(0, r, c) = local_step(r, c);
+      }
+      for (int l = 1; l < levels; ++l) {
+        const Eigen::Index half = Eigen::Index(1) << (l - 1);
+        for (Eigen::Index c = 0; c < cols; ++c) {
+          run(l, r, c) = c + half < cols ? std::max(run(l - 1, r, c), run(l - 1, r, c + half)) : run(l - 1, r, c);
+        }
+      }
+    }
+    std::vector<int> half_width(std::size_t(k + 1));  // of the disc's row dy: dx^2 + dy^2 <= k^2
+    for (int dy = 0; dy <= k; ++dy) {
+      int w = 0;
+      while ((w + 1) * (w + 1) + dy * dy <= k * k) ++w;
+      half_width[std::size_t(dy)] = w;
+    }
+    const auto squares_to = [](double m) { return m * (m + 1) * (2 * m + 1) / 6; };  // 0^2 + ... + m^2
     const double res = map.resolution();
     for (Eigen::Index r = 0; r < rows; ++r) {
       for (Eigen::Index c = 0; c < cols; ++c) {
-        // Plane z = a + b x + c y by least squares over the disc (cells off the map are left out).
-        Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
-        Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-        double sum_z2 = 0, step = 0;
+        // Plane z = a + b x + c y by least squares over the disc (cells off the map are left out),
+        // x = dx * res and y = dy * res about the cell.
+        double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+        Wide sz = 0, sxz = 0, syz = 0, sum_z2 = 0;
+        float step = 0;
         for (int dy = -k; dy <= k; ++dy) {
-          for (int dx = -k; dx <= k; ++dx) {
-            if (dx * dx + dy * dy > k * k) continue;
-            const Eigen::Index rr = r + dy, cc = c + dx;
-            if (rr < 0 || cc < 0 || rr >= rows || cc >= cols) continue;
-            const Eigen::Vector3d a(1, dx * res, dy * res);
-            const double z = h(rr, cc);
-            normal += a * a.transpose();
-            rhs += a * z;
-            sum_z2 += z * z;
-            step = std::max(step, double(local_step(rr, cc)));
-          }
+          const Eigen::Index rr = r + dy;
+          if (rr < 0 || rr >= rows) continue;
+          const int w = half_width[std::size_t(std::abs(dy))];
+          const Eigen::Index lo = std::max<Eigen::Index>(0, c - w), hi = std::min<Eigen::Index>(cols - 1, c + w);
+          const double count = double(hi - lo + 1), a = double(lo - c), b = double(hi - c);  // dx in [a, b], a <= 0 <= b
+          const double dx_sum = (a + b) * count / 2, dx2_sum = squares_to(-a) + squares_to(b);
+          const std::size_t row = std::size_t(rr * stride);
+          const Wide z = sum_z[row + std::size_t(hi + 1)] - sum_z[row + std::size_t(lo)];
+          const Wide cz = sum_cz[row + std::size_t(hi + 1)] - sum_cz[row + std::size_t(lo)];
+          n += count, sx += dx_sum, sy += dy * count, sxx += dx2_sum, sxy += dy * dx_sum, syy += double(dy * dy) * count;
+          sz += z, sxz += cz - Wide(c) * z, syz += Wide(dy) * z;
+          sum_z2 += sum_zz[row + std::size_t(hi + 1)] - sum_zz[row + std::size_t(lo)];
+          int level = 0;
+          while ((2 << level) <= hi - lo + 1) ++level;
+          step = std::max({step, run(level, rr, lo), run(level, rr, hi + 1 - (Eigen::Index(1) << level))});
         }
+        // Heights about the cell's own (in long double, so that the shift loses nothing): the
+        // residual, a difference of sums, is then a difference of small numbers.
+        const Wide z0 = h(r, c);
+        sum_z2 += Wide(n) * z0 * z0 - 2 * z0 * sz, sz -= Wide(n) * z0, sxz -= Wide(sx) * z0, syz -= Wide(sy) * z0;
+        Eigen::Matrix3d normal;
+        normal << n, res * sx, res * sy, res * sx, res * res * sxx, res * res * sxy, res * sy, res * res * sxy, res * res * syy;
+        const Eigen::Vector3d rhs(double(sz), res * double(sxz), res * double(syz));
         const Eigen::Vector3d plane = normal.ldlt().solve(rhs);
-        const double n = normal(0, 0);
-        const double residual = std::max(0.0, sum_z2 - plane.dot(rhs));  // sum (z - a.plane)^2
+        const double residual = std::max(0.0, double(sum_z2) - plane.dot(rhs));  // sum (z - a.plane)^2
         slope_(r, c) = float(std::atan(std::hypot(plane[1], plane[2])));
         roughness_(r, c) = float(std::sqrt(residual / n));
-        step_(r, c) = float(step);
+        step_(r, c) = step;
       }
     }
   }
