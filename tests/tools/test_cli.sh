@@ -695,19 +695,10 @@ expect_error "train: negative learning rate" "--lr' must be positive" train --lr
 expect_error "train: a learning-rate decay above 1" "--lr-decay must be in (0, 1], got 1.5" train --lr-decay 1.5 --out "$dir/m3.safetensors"
 expect_error "train: no dataset" "nowhere/dataset.json: cannot open" "$lmp" train --data "$dir/nowhere" --out "$dir/m3.safetensors"
 expect_error "eval: wrong network" "RoverNet" "$lmp" eval --weights "$models/rover.safetensors" --data "$dir/ds1" --out "$dir/r.json"
-# bfloat16 convolutions: the shipped rover model's success probabilities stay within 0.01 of
-# float on the evaluation terrains, and its AUC within 0.002 (measured: 0.0084 and 0.0000).
-expect_success "eval the shipped rover model in bf16" "$lmp" eval --weights "$models/rover.safetensors" \
-  --data "$models/../data/rover" --precision bf16 --out "$dir/rover-bf16.json"
-"$lmp_python" - "$dir/rover-bf16.json" <<'PY' && ok || bad "bf16: the rover model's estimates within 0.01 of float ($(cat "$dir/rover-bf16.json" | head -c 300))"
-import json, sys
-r = json.load(open(sys.argv[1]))
-assert r["arithmetic"] == "bf16" and r["motions"] == 7500
-assert 0 < r["largest_success_difference_from_fp32"] <= 0.01 and abs(r["auc"] - r["fp32_auc"]) <= 0.002, r
-# and per terrain family of the evaluation split
-assert set(r["families"]) == {"bars", "rails", "steps"} and sum(f["motions"] for f in r["families"].values()) == 7500
-assert all(0.5 < f["auc"] <= 1 for f in r["families"].values()), r["families"]
-PY
+# bfloat16 convolutions through lmp eval (the figures part checks the shipped rover model's).
+expect_success "eval in bf16" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --precision bf16 --out "$dir/m1-bf16.json"
+"$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r["arithmetic"] == "bf16" and r["motions"] == 500 and 0 <= r["largest_success_difference_from_fp32"] < 0.05, r' \
+  "$dir/m1-bf16.json" && ok || bad "eval --precision bf16: the estimates and their difference from float ($(head -c 300 "$dir/m1-bf16.json"))"
 expect_error "eval: unknown precision" "--precision must be fp32 or bf16, got 'int4'" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --precision int4 --out "$dir/r.json"
 expect_error "eval: unknown split" "--split must be" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --split test --out "$dir/r.json"
 expect_error "eval: tau 1" "--tau must lie in (0, 1)" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --tau 1 --out "$dir/r.json"
@@ -724,12 +715,25 @@ fit, shipped = (json.load(open(f)) for f in sys.argv[1:])
 for key in ("success", "duration"):
     assert all(math.isclose(a, b, rel_tol=1e-6, abs_tol=1e-9) for a, b in zip(fit[key], shipped[key], strict=True)), (key, fit[key], shipped[key])
 PY
-# The README's figures of the shipped rover model on the evaluation terrains.
+# The README's figures of the shipped rover model on the evaluation terrains, in float and in bfloat16.
 rm -f "$dir/rover-eval.json"
 expect_success "eval the shipped rover model" "$lmp" eval --weights "$models/rover.safetensors" --data "$models/../data/rover" \
   --split evaluation --out "$dir/rover-eval.json"
 "$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); sys.exit(not (r["motions"] == 7500 and round(r["auc"], 3) == 0.909 and round(r["ece"], 3) == 0.020 and round(100 * r["precision"], 1) == 90.3 and round(100 * r["recall"], 1) == 92.9 and round(r["regression_mae"], 2) == 0.71))' \
   "$dir/rover-eval.json" && ok || bad "the shipped rover model has the README's evaluation figures ($(cat "$dir/out"))"
+# bfloat16 convolutions: the shipped rover model's success probabilities stay within 0.01 of
+# float on the evaluation terrains, and its AUC within 0.002 (measured: 0.0084 and 0.0000).
+expect_success "eval the shipped rover model in bf16" "$lmp" eval --weights "$models/rover.safetensors" \
+  --data "$models/../data/rover" --precision bf16 --out "$dir/rover-bf16.json"
+"$lmp_python" - "$dir/rover-bf16.json" <<'PY' && ok || bad "bf16: the rover model's estimates within 0.01 of float ($(cat "$dir/rover-bf16.json" | head -c 300))"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["arithmetic"] == "bf16" and r["motions"] == 7500
+assert 0 < r["largest_success_difference_from_fp32"] <= 0.01 and abs(r["auc"] - r["fp32_auc"]) <= 0.002, r
+# and per terrain family of the evaluation split
+assert set(r["families"]) == {"bars", "rails", "steps"} and sum(f["motions"] for f in r["families"].values()) == 7500
+assert all(0.5 < f["auc"] <= 1 for f in r["families"].values()), r["families"]
+PY
 fi
 find "$dir" -name '*.tmp-*' | grep -q . && bad "a temporary file was left behind" || ok
 
