@@ -47,9 +47,8 @@ class TraversabilityMaps {
     // The disc's sums from each of its rows' spans: per map row, prefix sums of z, column * z
     // and z^2, and a table of maxima over power-of-two runs of local_step, so that a cell costs
     // O(k) instead of O(k^2) (the brute force over the disc is the unit test's reference).
-    using Wide = long double;
     const Eigen::Index stride = cols + 1;
-    std::vector<Wide> sum_z(std::size_t(rows * stride)), sum_cz(sum_z.size()), sum_zz(sum_z.size());
+    std::vector<double> sum_z(std::size_t(rows * stride)), sum_cz(sum_z.size()), sum_zz(sum_z.size());
     int levels = 1;
     while ((2 << (levels - 1)) <= 2 * k + 1) ++levels;
     std::vector<float> run_max(std::size_t(levels * rows * cols));
@@ -57,12 +56,12 @@ class TraversabilityMaps {
       return run_max[std::size_t((level * rows + r) * cols + c)];
     };
     for (Eigen::Index r = 0; r < rows; ++r) {
-      Wide* z = sum_z.data() + r * stride;
-      Wide* cz = sum_cz.data() + r * stride;
-      Wide* zz = sum_zz.data() + r * stride;
+      double* z = sum_z.data() + r * stride;
+      double* cz = sum_cz.data() + r * stride;
+      double* zz = sum_zz.data() + r * stride;
       for (Eigen::Index c = 0; c < cols; ++c) {
-        const Wide v = h(r, c);
-        z[c + 1] = z[c] + v, cz[c + 1] = cz[c] + Wide(c) * v, zz[c + 1] = zz[c] + v * v;
+        const double v = h(r, c);
+        z[c + 1] = z[c] + v, cz[c + 1] = cz[c] + double(c) * v, zz[c + 1] = zz[c] + v * v;
         run(0, r, c) = local_step(r, c);
       }
       for (int l = 1; l < levels; ++l) {
@@ -84,8 +83,7 @@ class TraversabilityMaps {
       for (Eigen::Index c = 0; c < cols; ++c) {
         // Plane z = a + b x + c y by least squares over the disc (cells off the map are left out),
         // x = dx * res and y = dy * res about the cell.
-        double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
-        Wide sz = 0, sxz = 0, syz = 0, sum_z2 = 0;
+        double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, sz = 0, sxz = 0, syz = 0, sum_z2 = 0;
         float step = 0;
         for (int dy = -k; dy <= k; ++dy) {
           const Eigen::Index rr = r + dy;
@@ -95,24 +93,20 @@ class TraversabilityMaps {
           const double count = double(hi - lo + 1), a = double(lo - c), b = double(hi - c);  // dx in [a, b], a <= 0 <= b
           const double dx_sum = (a + b) * count / 2, dx2_sum = squares_to(-a) + squares_to(b);
           const std::size_t row = std::size_t(rr * stride);
-          const Wide z = sum_z[row + std::size_t(hi + 1)] - sum_z[row + std::size_t(lo)];
-          const Wide cz = sum_cz[row + std::size_t(hi + 1)] - sum_cz[row + std::size_t(lo)];
+          const double z = sum_z[row + std::size_t(hi + 1)] - sum_z[row + std::size_t(lo)];
+          const double cz = sum_cz[row + std::size_t(hi + 1)] - sum_cz[row + std::size_t(lo)];
           n += count, sx += dx_sum, sy += dy * count, sxx += dx2_sum, sxy += dy * dx_sum, syy += double(dy * dy) * count;
-          sz += z, sxz += cz - Wide(c) * z, syz += Wide(dy) * z;
+          sz += z, sxz += cz - double(c) * z, syz += dy * z;
           sum_z2 += sum_zz[row + std::size_t(hi + 1)] - sum_zz[row + std::size_t(lo)];
           int level = 0;
           while ((2 << level) <= hi - lo + 1) ++level;
           step = std::max({step, run(level, rr, lo), run(level, rr, hi + 1 - (Eigen::Index(1) << level))});
         }
-        // Heights about the cell's own (in long double, so that the shift loses nothing): the
-        // residual, a difference of sums, is then a difference of small numbers.
-        const Wide z0 = h(r, c);
-        sum_z2 += Wide(n) * z0 * z0 - 2 * z0 * sz, sz -= Wide(n) * z0, sxz -= Wide(sx) * z0, syz -= Wide(sy) * z0;
         Eigen::Matrix3d normal;
         normal << n, res * sx, res * sy, res * sx, res * res * sxx, res * res * sxy, res * sy, res * res * sxy, res * res * syy;
-        const Eigen::Vector3d rhs(double(sz), res * double(sxz), res * double(syz));
+        const Eigen::Vector3d rhs(sz, res * sxz, res * syz);
         const Eigen::Vector3d plane = normal.ldlt().solve(rhs);
-        const double residual = std::max(0.0, double(sum_z2) - plane.dot(rhs));  // sum (z - a.plane)^2
+        const double residual = std::max(0.0, sum_z2 - plane.dot(rhs));  // sum (z - a.plane)^2
         slope_(r, c) = float(std::atan(std::hypot(plane[1], plane[2])));
         roughness_(r, c) = float(std::sqrt(residual / n));
         step_(r, c) = step;
