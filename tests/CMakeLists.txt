@@ -77,9 +77,9 @@ set_tests_properties("nn: mismatched layers do not compile" PROPERTIES
                      PASS_REGULAR_EXPRESSION "output shape differs from the next layer's input shape")
 
 if(TARGET lmp_cli)
-  # In parts, which run side by side. The README's figures of the shipped models come from two
-  # full-data runs that take over 15 minutes under the sanitizers and check no code the other
-  # parts miss, so they run in the plain build only.
+  # In parts, which run side by side. The README's figures of the shipped models come from
+  # full-data runs that take over 20 minutes under the sanitizers, so they run in the plain build
+  # only; parts 1 and 2 run the same commands on small data.
   set(cli_parts 1 2)
   if(NOT LMP_SANITIZE)
     list(APPEND cli_parts figures)

@@ -30,7 +30,7 @@ TEST_CASE("traversability: a plane's slope exactly, no roughness, steps of one c
   for (const Eigen::Vector2d& p : {Eigen::Vector2d(2, 2), Eigen::Vector2d(0.05, 3.9)}) {  // inside, and at the border
     const auto [slope, roughness, step] = maps.at(p);
     CHECK(slope == doctest::Approx(std::atan(std::hypot(0.2, 0.1))).epsilon(1e-4));
-    CHECK(roughness < 1e-7);  // the float heights' rounding alone: 1.7e-8 m at (2, 2) by least squares in numpy
+    CHECK(roughness < 1e-7);  // rounding noise: the float heights are not exactly a plane
     CHECK(step == doctest::Approx(0.2 * 0.02).epsilon(1e-3));  // the steeper neighbour
   }
 }
@@ -87,28 +87,31 @@ std::array<lmp::HeightArray, 3> brute_force_maps(const lmp::HeightArray& h, doub
 
 TEST_CASE("traversability: every cell as the brute force over the disc gives it, borders included") {
   lmp::Rng rng(7);
-  // Rough ground on a slope with a cliff, not square (rows and columns must not swap).
-  lmp::HeightArray h(47, 61);
-  for (Eigen::Index r = 0; r < h.rows(); ++r) {
-    for (Eigen::Index c = 0; c < h.cols(); ++c) {
-      h(r, c) = float(0.4 + 0.01 * double(c) - 0.004 * double(r) + 0.02 * lmp::uniform01(rng) + (c > 30 ? 0.15 : 0.0));
-    }
-  }
-  for (const double res : {0.02, 0.1, 0.3}) {  // disc radii of 15, 3 and 1 cells
-    const int k = int(std::round(0.3 / res));
-    const lmp::TraversabilityMaps maps(lmp::Heightmap(h, res), 0.3);
-    const auto want = brute_force_maps(h, res, k);
-    float worst[3] = {0, 0, 0};
+  // Rough ground on a slope with a cliff, not square (rows and columns must not swap), and maps
+  // narrower than the disc, down to one row or column; disc radii of 15, 3 and 1 cells.
+  for (const auto& [rows, cols] : {std::pair{47, 61}, {5, 3}, {1, 9}, {9, 1}}) {
+    lmp::HeightArray h(rows, cols);
     for (Eigen::Index r = 0; r < h.rows(); ++r) {
       for (Eigen::Index c = 0; c < h.cols(); ++c) {
-        const auto got = maps.at({(double(c) + 0.5) * res, (double(r) + 0.5) * res});
-        for (int i = 0; i < 3; ++i) worst[i] = std::max(worst[i], std::abs(float(got[std::size_t(i)]) - want[std::size_t(i)](r, c)));
+        h(r, c) = float(0.4 + 0.01 * double(c) - 0.004 * double(r) + 0.02 * lmp::uniform01(rng) + (c > 30 ? 0.15 : 0.0));
       }
     }
-    INFO("radius ", k, " cells");
-    CHECK(worst[0] < 1e-6);  // slope, rad
-    CHECK(worst[1] < 1e-6);  // roughness, m
-    CHECK(worst[2] == 0);    // step: the same maximum
+    for (const double res : {0.02, 0.1, 0.3}) {
+      const int k = int(std::round(0.3 / res));
+      const lmp::TraversabilityMaps maps(lmp::Heightmap(h, res), 0.3);
+      const auto want = brute_force_maps(h, res, k);
+      float worst[3] = {0, 0, 0};
+      for (Eigen::Index r = 0; r < h.rows(); ++r) {
+        for (Eigen::Index c = 0; c < h.cols(); ++c) {
+          const auto got = maps.at({(double(c) + 0.5) * res, (double(r) + 0.5) * res});
+          for (int i = 0; i < 3; ++i) worst[i] = std::max(worst[i], std::abs(float(got[std::size_t(i)]) - want[std::size_t(i)](r, c)));
+        }
+      }
+      INFO(rows, " x ", cols, " cells, radius ", k);
+      CHECK(worst[0] < 1e-6);  // slope, rad
+      CHECK(worst[1] < 1e-6);  // roughness, m
+      CHECK(worst[2] == 0);    // step: the same maximum
+    }
   }
 }
 

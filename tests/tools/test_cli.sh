@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # The lmp command line: the jobs work, and every bad input gets a one-line message naming the
 # problem, a non-zero exit, and leaves existing outputs untouched.
-# usage: test_cli.sh path/to/lmp [python3] [1|2|figures]
+# usage: test_cli.sh path/to/lmp [python3] [1|2|figures|all]
 # Part 1 covers terrain, picture, predict, plan, execute and the experiments; part 2 collect,
 # train and eval; "figures" recomputes the README's figures of the shipped models from the
 # bundled data; without a part, all three. CTest runs them side by side ("figures" not under the
-# sanitizers, where its two full-data runs alone take over 15 minutes and check no other code).
+# sanitizers, where its full-data runs take over 20 minutes; parts 1 and 2 run the same commands
+# on small data).
 set -u
 lmp=$1
 lmp_python=${2:-python3}
@@ -24,13 +25,14 @@ ok() { passed=$((passed + 1)); }
 bad() { failed=$((failed + 1)); echo "FAILED: $*"; }
 skip() { skipped=$((skipped + 1)); echo "SKIPPED: $*"; }
 
-# With LMP_CLI_TIMES=FILE, each checked command's wall milliseconds and name are appended to FILE
-# (to balance the parts).
+# With LMP_CLI_TIMES=FILE, each checked command's wall milliseconds, part and name are appended
+# to FILE (to balance the parts; bash >= 5 for EPOCHREALTIME).
 timed() {
   local what=$1; shift
-  local start=${EPOCHREALTIME/./} code=0
+  [[ -n ${LMP_CLI_TIMES:-} ]] || { "$@" >"$dir/out" 2>"$dir/err"; return; }
+  local start=${EPOCHREALTIME//[.,]/} code=0
   "$@" >"$dir/out" 2>"$dir/err" || code=$?
-  [[ -z ${LMP_CLI_TIMES:-} ]] || echo "$(((${EPOCHREALTIME/./} - start) / 1000)) ms $what" >>"$LMP_CLI_TIMES"
+  echo "$(((${EPOCHREALTIME//[.,]/} - start) / 1000)) ms part $part: $what" >>"$LMP_CLI_TIMES"
   return $code
 }
 
@@ -614,8 +616,19 @@ PY
   # The baseline's fit on a small dataset (the figures part fits the bundled one): a model that
   # lmp experiment reads back.
   expect_success "baseline fits a rover-se2 dataset" "$lmp" baseline --data "$dir/se2-data" --out "$dir/se2-geo.json"
-  "$lmp_python" -c 'import json,math,sys; r=json.load(open(sys.argv[1])); assert len(r["success"]) == 6 and len(r["duration"]) == 3 and all(map(math.isfinite, r["success"] + r["duration"])) and r["data"].endswith("se2-data")' \
-    "$dir/se2-geo.json" && ok || bad "baseline: the fitted model holds 6 + 3 finite parameters ($(cat "$dir/out"))"
+  "$lmp_python" - "$dir/se2-geo.json" "$dir/out" <<'PY' && ok || bad "baseline: the fitted model and its figures ($(cat "$dir/out"))"
+import json, math, re, sys
+r = json.load(open(sys.argv[1]))
+assert len(r["success"]) == 6 and len(r["duration"]) == 3 and all(map(math.isfinite, r["success"] + r["duration"]))
+assert r["data"].endswith("se2-data") and 0 <= r["auc"] <= 1 and 0 <= r["ece"] <= 1, r
+m = re.search(r"^evaluation: (\d+) motions: AUC ([0-9.]+), ECE ([0-9.]+)", open(sys.argv[2]).read(), re.M)
+assert m and int(m[1]) > 0 and math.isclose(float(m[2]), r["auc"], abs_tol=1e-5), m
+PY
+  # The RoverNet's bf16 path through lmp eval, with its families.
+  expect_success "eval rover-se2 in bf16" "$lmp" eval --weights "$dir/se2.safetensors" --data "$dir/se2-data" --precision bf16 \
+    --out "$dir/se2-bf16.json"
+  "$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r["arithmetic"] == "bf16" and r["families"] and (0 < r["largest_success_difference_from_fp32"] < 0.05) == r["bf16_accelerated"], r' \
+    "$dir/se2-bf16.json" && ok || bad "eval rover-se2 --precision bf16 ($(head -c 300 "$dir/se2-bf16.json"))"
   expect_error "collect rover-se2: terrains not whole rounds" "use a multiple of 11" "$lmp" collect --setup rover-se2 \
     --terrains 40 --motions 22 --out "$dir/se2-bad"
   expect_error "collect rover-se2: another dataset" "holds a different dataset" "$lmp" collect --setup rover-se2 \
@@ -697,7 +710,7 @@ expect_error "train: no dataset" "nowhere/dataset.json: cannot open" "$lmp" trai
 expect_error "eval: wrong network" "RoverNet" "$lmp" eval --weights "$models/rover.safetensors" --data "$dir/ds1" --out "$dir/r.json"
 # bfloat16 convolutions through lmp eval (the figures part checks the shipped rover model's).
 expect_success "eval in bf16" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --precision bf16 --out "$dir/m1-bf16.json"
-"$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r["arithmetic"] == "bf16" and r["motions"] == 500 and 0 <= r["largest_success_difference_from_fp32"] < 0.05, r' \
+"$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r["arithmetic"] == "bf16" and r["motions"] == 500 and (0 < r["largest_success_difference_from_fp32"] < 0.05) == r["bf16_accelerated"], r' \
   "$dir/m1-bf16.json" && ok || bad "eval --precision bf16: the estimates and their difference from float ($(head -c 300 "$dir/m1-bf16.json"))"
 expect_error "eval: unknown precision" "--precision must be fp32 or bf16, got 'int4'" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --precision int4 --out "$dir/r.json"
 expect_error "eval: unknown split" "--split must be" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --split test --out "$dir/r.json"

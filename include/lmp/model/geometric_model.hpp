@@ -45,8 +45,11 @@ class TraversabilityMaps {
       }
     }
     // The disc's sums from each of its rows' spans: per map row, prefix sums of z, column * z
-    // and z^2, and a table of maxima over power-of-two runs of local_step, so that a cell costs
-    // O(k) instead of O(k^2) (the brute force over the disc is the unit test's reference).
+    // and z^2 (z about the map's mean height, which moves neither plane slope nor residual, so
+    // that the sums stay small), and a table of maxima over power-of-two runs of local_step, so
+    // that a cell costs O(k) instead of O(k^2) (the brute force over the disc is the unit
+    // test's reference).
+    const double mean = h.cast<double>().mean();
     const Eigen::Index stride = cols + 1;
     std::vector<double> sum_z(std::size_t(rows * stride)), sum_cz(sum_z.size()), sum_zz(sum_z.size());
     int levels = 1;
@@ -60,7 +63,7 @@ class TraversabilityMaps {
       double* cz = sum_cz.data() + r * stride;
       double* zz = sum_zz.data() + r * stride;
       for (Eigen::Index c = 0; c < cols; ++c) {
-        const double v = h(r, c);
+        const double v = double(h(r, c)) - mean;
         z[c + 1] = z[c] + v, cz[c + 1] = cz[c] + double(c) * v, zz[c + 1] = zz[c] + v * v;
         run(0, r, c) = local_step(r, c);
       }
@@ -77,6 +80,8 @@ class TraversabilityMaps {
       while ((w + 1) * (w + 1) + dy * dy <= k * k) ++w;
       half_width[std::size_t(dy)] = w;
     }
+    std::vector<int> level_of(std::size_t(2 * k + 2), 0);  // of a run of n: the largest 2^level <= n
+    for (std::size_t n = 2; n < level_of.size(); ++n) level_of[n] = level_of[n / 2] + 1;
     const auto squares_to = [](double m) { return m * (m + 1) * (2 * m + 1) / 6; };  // 0^2 + ... + m^2
     const double res = map.resolution();
     for (Eigen::Index r = 0; r < rows; ++r) {
@@ -98,8 +103,7 @@ class TraversabilityMaps {
           n += count, sx += dx_sum, sy += dy * count, sxx += dx2_sum, sxy += dy * dx_sum, syy += double(dy * dy) * count;
           sz += z, sxz += cz - double(c) * z, syz += dy * z;
           sum_z2 += sum_zz[row + std::size_t(hi + 1)] - sum_zz[row + std::size_t(lo)];
-          int level = 0;
-          while ((2 << level) <= hi - lo + 1) ++level;
+          const int level = level_of[std::size_t(hi - lo + 1)];
           step = std::max({step, run(level, rr, lo), run(level, rr, hi + 1 - (Eigen::Index(1) << level))});
         }
         Eigen::Matrix3d normal;
