@@ -107,7 +107,7 @@ TEST_CASE("traversability: every cell as the brute force over the disc gives it,
           for (int i = 0; i < 3; ++i) worst[i] = std::max(worst[i], std::abs(float(got[std::size_t(i)]) - want[std::size_t(i)](r, c)));
         }
       }
-      INFO(rows, " x ", cols, " cells, radius ", k);
+      INFO(h.rows(), " x ", h.cols(), " cells, radius ", k);
       CHECK(worst[0] < 1e-6);  // slope, rad
       CHECK(worst[1] < 1e-6);  // roughness, m
       CHECK(worst[2] == 0);    // step: the same maximum
