@@ -52,8 +52,9 @@ class TraversabilityMaps {
     const double mean = h.cast<double>().mean();
     const Eigen::Index stride = cols + 1;
     std::vector<double> sum_z(std::size_t(rows * stride)), sum_cz(sum_z.size()), sum_zz(sum_z.size());
-    int levels = 1;
-    while ((2 << (levels - 1)) <= 2 * k + 1) ++levels;
+    std::vector<int> level_of(std::size_t(2 * k + 2), 0);  // of a run of n: the largest 2^level <= n
+    for (std::size_t n = 2; n < level_of.size(); ++n) level_of[n] = level_of[n / 2] + 1;
+    const int levels = level_of.back() + 1;
     std::vector<float> run_max(std::size_t(levels * rows * cols));
     const auto run = [&](int level, Eigen::Index r, Eigen::Index c) -> float& {
       return run_max[std::size_t((level * rows + r) * cols + c)];
@@ -80,8 +81,6 @@ class TraversabilityMaps {
       while ((w + 1) * (w + 1) + dy * dy <= k * k) ++w;
       half_width[std::size_t(dy)] = w;
     }
-    std::vector<int> level_of(std::size_t(2 * k + 2), 0);  // of a run of n: the largest 2^level <= n
-    for (std::size_t n = 2; n < level_of.size(); ++n) level_of[n] = level_of[n / 2] + 1;
     const auto squares_to = [](double m) { return m * (m + 1) * (2 * m + 1) / 6; };  // 0^2 + ... + m^2
     const double res = map.resolution();
     for (Eigen::Index r = 0; r < rows; ++r) {
