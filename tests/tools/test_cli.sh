@@ -308,8 +308,8 @@ PY
 [[ -s "$dir/exp/subpath-calibration.png" && -s "$dir/exp/paths.png" ]] && ok || bad "experiment wrote its pictures"
 # Resumable and sharded: a run killed with SIGKILL after its first finished pair, run again, and
 # two shards merged from their own directories give the bytes of one uninterrupted run. These
-# runs check what is kept, not what is planned: 300 iterations (a third of the time under the
-# sanitizers).
+# runs check what is kept, not what is planned: 300 iterations (under the sanitizers 152 s
+# against 382 s with 1,000).
 four_pairs=(--pairs 4 --threads 1 --iterations 300)
 experiment4() { experiment "${four_pairs[@]}" "$@"; }
 expect_success "experiment paths, 4 pairs" experiment4 --out "$dir/e4"
