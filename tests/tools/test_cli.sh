@@ -556,6 +556,11 @@ cmp -s "$dir/p2.png" "$dir/keep.png" && ok || bad "a failed command left the exi
 fi
 
 if in_part 2; then
+# bf16_report FILE CONDITION: lmp eval --precision bf16 wrote FILE, whose probabilities differ from
+# float's (by under 0.05) exactly when the CPU ran bf16, and the Python CONDITION on r holds.
+bf16_report() {
+  "$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r["arithmetic"] == "bf16" and (0 < r["largest_success_difference_from_fp32"] < 0.05) == r["bf16_accelerated"] and eval(sys.argv[2]), r' "$@"
+}
 # --- lmp collect ---------------------------------------------------------------------------
 collect() { "$lmp" collect --setup diffdrive --terrains 3 --motions 2500 --chunk 500 --seed 4 "$@"; }
 expect_success "collect, 1 thread" collect --threads 1 --out "$dir/ds1"
@@ -627,8 +632,7 @@ PY
   # The RoverNet's bf16 path through lmp eval, with its families.
   expect_success "eval rover-se2 in bf16" "$lmp" eval --weights "$dir/se2.safetensors" --data "$dir/se2-data" --precision bf16 \
     --out "$dir/se2-bf16.json"
-  "$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r["arithmetic"] == "bf16" and r["families"] and (0 < r["largest_success_difference_from_fp32"] < 0.05) == r["bf16_accelerated"], r' \
-    "$dir/se2-bf16.json" && ok || bad "eval rover-se2 --precision bf16 ($(head -c 300 "$dir/se2-bf16.json"))"
+  bf16_report "$dir/se2-bf16.json" 'r["families"]' && ok || bad "eval rover-se2 --precision bf16 ($(head -c 300 "$dir/se2-bf16.json"))"
   expect_error "collect rover-se2: terrains not whole rounds" "use a multiple of 11" "$lmp" collect --setup rover-se2 \
     --terrains 40 --motions 22 --out "$dir/se2-bad"
   expect_error "collect rover-se2: another dataset" "holds a different dataset" "$lmp" collect --setup rover-se2 \
@@ -710,8 +714,7 @@ expect_error "train: no dataset" "nowhere/dataset.json: cannot open" "$lmp" trai
 expect_error "eval: wrong network" "RoverNet" "$lmp" eval --weights "$models/rover.safetensors" --data "$dir/ds1" --out "$dir/r.json"
 # bfloat16 convolutions through lmp eval (the figures part checks the shipped rover model's).
 expect_success "eval in bf16" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --precision bf16 --out "$dir/m1-bf16.json"
-"$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r["arithmetic"] == "bf16" and r["motions"] == 500 and (0 < r["largest_success_difference_from_fp32"] < 0.05) == r["bf16_accelerated"], r' \
-  "$dir/m1-bf16.json" && ok || bad "eval --precision bf16: the estimates and their difference from float ($(head -c 300 "$dir/m1-bf16.json"))"
+bf16_report "$dir/m1-bf16.json" 'r["motions"] == 500' && ok || bad "eval --precision bf16: the estimates and their difference from float ($(head -c 300 "$dir/m1-bf16.json"))"
 expect_error "eval: unknown precision" "--precision must be fp32 or bf16, got 'int4'" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --precision int4 --out "$dir/r.json"
 expect_error "eval: unknown split" "--split must be" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --split test --out "$dir/r.json"
 expect_error "eval: tau 1" "--tau must lie in (0, 1)" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --tau 1 --out "$dir/r.json"
