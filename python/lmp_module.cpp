@@ -318,6 +318,19 @@ class Dataset {
   Dataset& operator=(const Dataset&) = delete;
 
   [[nodiscard]] std::string setup() const { return dataset_.manifest.setup; }
+  [[nodiscard]] std::size_t terrains() const { return dataset_.manifest.terrains.size(); }
+
+  // Terrain t as the collector generated it (the records' "terrain" column numbers them).
+  [[nodiscard]] std::shared_ptr<lmp::Heightmap> terrain(std::size_t t) const {
+    if (t >= terrains()) throw py::index_error("terrain " + std::to_string(t) + " of " + std::to_string(terrains()));
+    const auto& ref = dataset_.manifest.terrains[t];
+    py::gil_scoped_release release;
+    return std::make_shared<lmp::Heightmap>(ref.make());
+  }
+  [[nodiscard]] std::string terrain_kind(std::size_t t) const {
+    if (t >= terrains()) throw py::index_error("terrain " + std::to_string(t) + " of " + std::to_string(terrains()));
+    return dataset_.manifest.terrains[t].kind();
+  }
   [[nodiscard]] std::size_t size() const { return dataset_.motions.size(); }
   [[nodiscard]] py::dict columns() const {
     const std::size_t n = dataset_.motions.size(), k = dataset_.manifest.motion_values;
@@ -484,6 +497,9 @@ PYBIND11_MODULE(lmp, m) {
       .def(py::init<const std::string&>(), py::arg("path"))
       .def_property_readonly("setup", &Dataset::setup)
       .def("__len__", &Dataset::size)
+      .def_property_readonly("terrains", &Dataset::terrains, "How many terrains the records were collected on.")
+      .def("terrain", &Dataset::terrain, py::arg("index"), "Terrain index as the collector generated it (a Heightmap).")
+      .def("terrain_kind", &Dataset::terrain_kind, py::arg("index"), "Terrain index's family name, or 'obstacles'.")
       .def("columns", &Dataset::columns, "The records as numpy arrays: pose, motion, success, regression, terrain, split, failure.")
       .def("samples", &Dataset::samples, py::arg("ids"),
            "(patches [n, s, s], motions [n, m]) of records ids as training feeds them (id + len: mirrored).");

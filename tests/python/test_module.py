@@ -227,5 +227,16 @@ def test_datasets_and_their_patches():
     assert np.array_equal(patches[2], patches[0][:, ::-1]) and motions[2][1] == -motions[0][1]
     with pytest.raises(IndexError):
         d.samples([60000])
+    # Its terrains are those its manifest describes, generated again here from the JSON.
+    import json
+    with open(os.path.join(ROOT, "data", "rover", "dataset.json")) as f:
+        refs = json.load(f)["terrains"]
+    assert d.terrains == len(refs) == 12
+    for t in (0, 7):
+        p = refs[t]["parameters"]
+        expected = lmp.generate_terrain(p["family"], p["size"], p["cells"], p["max_height"], p["seed"])
+        assert np.array_equal(d.terrain(t).heights, expected.heights) and d.terrain_kind(t) == p["family"]
+    with pytest.raises(IndexError, match="terrain 12 of 12"):
+        d.terrain(12)
     with pytest.raises(lmp.Error, match="cannot open"):
         lmp.Dataset("/nowhere")

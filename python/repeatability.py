@@ -1,0 +1,250 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# Copyright (c) 2026 the lmp authors
+"""How repeatable are a rover dataset's outcomes? Drives a sample of its motions again in MuJoCo,
+several times each from the recorded start moved by a little noise, and reports how often the
+outcome changes and what that allows a model to reach: a predictor that knew each motion's own
+success rate (estimated from the other repeats) ranks the outcomes with the "ceiling" AUC, next to
+the model's AUC on the same labels. Only the first motion of each recorded chain is sampled: it
+started, like every repeat, with the rover settled at rest.
+
+Resumable: each finished motion is one line of the RUNS file, and a rerun with the same options
+(or more --motions) drives only the motions not yet there. Needs the lmp module built with MuJoCo
+(PYTHONPATH=build/.../python)."""
+import argparse
+import concurrent.futures
+import json
+import math
+import os
+import sys
+import threading
+import time
+
+import numpy as np
+
+import lmp
+
+FORMAT = "lmp-repeatability"
+STEERING = {"rover": "towards_target", "rover-se2": "along_line"}
+
+
+def auc(scores, labels):
+    """ROC AUC by the Mann-Whitney statistic, ties counted half; nan without both classes."""
+    scores, labels = np.asarray(scores, float), np.asarray(labels, bool)
+    positives, negatives = labels.sum(), (~labels).sum()
+    if positives == 0 or negatives == 0:
+        return math.nan
+    order = np.argsort(scores, kind="mergesort")
+    ranks = np.empty(len(scores))
+    sorted_scores = scores[order]
+    start = 0
+    while start < len(scores):  # average ranks over runs of equal scores
+        end = start
+        while end + 1 < len(scores) and sorted_scores[end + 1] == sorted_scores[start]:
+            end += 1
+        ranks[order[start:end + 1]] = (start + end) / 2 + 1
+        start = end + 1
+    return float((ranks[labels].sum() - positives * (positives + 1) / 2) / (positives * negatives))
+
+
+def first_motions(columns, split):
+    """Records that start a chain (their start is not the previous record's end) on the split."""
+    pose, end = columns["pose"], columns["end_pose"]
+    first = np.ones(len(pose), bool)
+    first[1:] = np.any(pose[1:] != end[:-1], axis=1)
+    return np.flatnonzero(first & (columns["split"] == columns["split_names"].index(split)))
+
+
+def target_of(pose, motion):
+    """The world position of a motion's target (x forward, y left of the start pose)."""
+    x, y, theta = pose
+    return (x + motion[0] * math.cos(theta) - motion[1] * math.sin(theta),
+            y + motion[0] * math.sin(theta) + motion[1] * math.cos(theta))
+
+
+def read_runs(path, options):
+    """The finished motions of RUNS (record id -> line); a line cut off by an interruption is
+    dropped from the file. Raises SystemExit if RUNS was made with other options."""
+    if not os.path.exists(path):
+        with open(path, "w") as f:
+            f.write(json.dumps({"format": FORMAT, **options}) + "\n")
+        return {}
+    with open(path) as f:
+        text = f.read()
+    lines = text.split("\n")
+    try:
+        header = json.loads(lines[0])
+    except json.JSONDecodeError:
+        sys.exit(f"repeatability: {path} is not a repeatability file (its first line is not JSON)")
+    if header.get("format") != FORMAT:
+        sys.exit(f"repeatability: {path} is not a repeatability file (format {header.get('format')!r})")
+    differing = [k for k in options if k != "motions" and header.get(k) != options[k]]
+    if differing:
+        sys.exit(f"repeatability: {path} was made with other options ({', '.join(differing)}); "
+                 "use those or another --out")
+    runs, kept = {}, len(lines[0]) + 1
+    for line in lines[1:]:
+        try:
+            run = json.loads(line)
+            runs[int(run["record"])] = run
+            kept += len(line) + 1
+        except (json.JSONDecodeError, KeyError, TypeError, ValueError):
+            break  # the interrupted tail: everything from here on is driven again
+    if kept < len(text):
+        with open(path, "r+") as f:
+            f.truncate(kept)
+    return runs
+
+
+def drive(dataset, columns, record, repeats, noise, seed, terrain_cache, lock):
+    t = int(columns["terrain"][record])
+    with lock:
+        if t not in terrain_cache:
+            terrain_cache.clear()  # motions come sorted by terrain: keep one map
+            terrain_cache[t] = dataset.terrain(t)
+        terrain = terrain_cache[t]
+    pose, motion = columns["pose"][record], columns["motion"][record]
+    target = target_of(pose, motion)
+    rng = np.random.default_rng([seed, int(record)])
+    steering = STEERING[dataset.setup]
+    success, duration, failure = [], [], []
+    for _ in range(repeats):
+        start = pose + rng.uniform(-1, 1, 3) * [noise[0], noise[0], noise[1]]
+        run = lmp.simulate_rover(terrain, [tuple(start), (target[0], target[1], 0.0)], steering=steering)
+        success.append(bool(run["motions_success"][0]))
+        duration.append(round(float(run["motions_duration"][0]), 4))
+        failure.append(run["motions_failure"][0])
+    return {"record": int(record), "success": success, "duration": duration, "failure": failure}
+
+
+def summarise(dataset, columns, runs, model):
+    """The figures of the finished motions, overall and per terrain family."""
+    ids = np.array(sorted(runs))
+    repeats = np.array([runs[i]["success"] for i in ids], bool)  # [n, R]
+    recorded = columns["success"][ids]
+    predicted = None
+    if model:
+        network = lmp.Network(dataset.setup, model)
+        patches, motions = dataset.samples(list(ids))
+        predicted = network.predict(patches, motions)[:, 0].astype(float)
+    kinds = np.array([dataset.terrain_kind(int(columns["terrain"][i])) for i in ids])
+
+    def figures(rows):
+        r, rec = repeats[rows], recorded[rows]
+        n, k = r.shape
+        # Leave one repeat out: the success rate of the other repeats predicts it.
+        others = (r.sum(axis=1, keepdims=True) - r) / max(k - 1, 1)
+        out = {"motions": int(n), "recorded_success": float(rec.mean()), "repeat_success": float(r.mean()),
+               "mixed_outcomes": float(np.mean(np.any(r != rec[:, None], axis=1))),
+               "repeat_agrees_with_recorded": float(np.mean(r == rec[:, None])),
+               "ceiling_auc_on_recorded": auc(r.mean(axis=1), rec),
+               "ceiling_auc_on_repeats": auc(others.ravel(), r.ravel())}
+        if predicted is not None:
+            p = predicted[rows]
+            out["model_auc_on_recorded"] = auc(p, rec)
+            out["model_auc_on_repeats"] = auc(np.repeat(p, k), r.ravel())
+            out["model_brier_on_repeat_rate"] = float(np.mean((p - r.mean(axis=1)) ** 2))
+        durations = [np.array(runs[i]["duration"])[np.array(runs[i]["success"])] for i in ids[rows]]
+        spreads = [d.std() for d in durations if len(d) >= 2]
+        out["duration_spread_median_s"] = float(np.median(spreads)) if spreads else math.nan
+        return out
+
+    summary = {"all": figures(np.arange(len(ids))), "families": {}}
+    for kind in sorted(set(kinds)):
+        summary["families"][kind] = figures(np.flatnonzero(kinds == kind))
+    return summary
+
+
+def print_summary(summary, repeats):
+    a = summary["all"]
+    print(f"{a['motions']} motions x {repeats} repeats: recorded success {a['recorded_success']:.1%}, "
+          f"repeats {a['repeat_success']:.1%}")
+    print(f"  outcome not always the same: {a['mixed_outcomes']:.1%} of motions; a repeat agrees with the "
+          f"recorded outcome {a['repeat_agrees_with_recorded']:.1%} of the time")
+    print(f"  ceiling AUC (each motion's repeat success rate): {a['ceiling_auc_on_recorded']:.3f} on the recorded "
+          f"labels, {a['ceiling_auc_on_repeats']:.3f} on the repeats (leave one out)")
+    if "model_auc_on_recorded" in a:
+        print(f"  model AUC: {a['model_auc_on_recorded']:.3f} on the recorded labels, {a['model_auc_on_repeats']:.3f} "
+              f"on the repeats; Brier against the repeat rate {a['model_brier_on_repeat_rate']:.4f}")
+    print(f"  duration spread (median std of a motion's successful repeats): {a['duration_spread_median_s']:.2f} s")
+    header = "family        motions  success  mixed  ceiling AUC" + ("  model AUC" if "model_auc_on_recorded" in a else "")
+    print(header)
+    for kind, f in summary["families"].items():
+        line = f"{kind:<13} {f['motions']:>7}  {f['repeat_success']:>6.1%}  {f['mixed_outcomes']:>5.1%}  {f['ceiling_auc_on_recorded']:>11.3f}"
+        if "model_auc_on_recorded" in f:
+            line += f"  {f['model_auc_on_recorded']:>9.3f}"
+        print(line)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("dataset", help="rover dataset directory (lmp collect) whose manifest records end poses")
+    parser.add_argument("--out", required=True, help="RUNS file (JSON lines): created, or resumed")
+    parser.add_argument("--model", help="network weights (.safetensors) of the dataset's setup: its AUC on the same motions")
+    parser.add_argument("--split", default="evaluation", choices=["train", "validation", "evaluation"])
+    parser.add_argument("--motions", type=int, default=1200, help="motions to drive again (default: 1200)")
+    parser.add_argument("--repeats", type=int, default=6, help="drives of each motion (default: 6)")
+    parser.add_argument("--position-noise", type=float, default=0.005, help="start position noise, +- m (default: 0.005)")
+    parser.add_argument("--heading-noise", type=float, default=0.01, help="start heading noise, +- rad (default: 0.01)")
+    parser.add_argument("--seed", type=int, default=0, help="chooses the motions and the noise (default: 0)")
+    parser.add_argument("--threads", type=int, default=2, help="simulations at once (default: 2)")
+    parser.add_argument("--summary", help="also write the figures as JSON here")
+    args = parser.parse_args(argv)
+    if args.motions < 1 or args.repeats < 2 or args.threads < 1:
+        parser.error("--motions and --threads need at least 1, --repeats at least 2")
+    for name in ("position_noise", "heading_noise"):
+        value = getattr(args, name)
+        if not (math.isfinite(value) and value >= 0):
+            parser.error(f"--{name.replace('_', '-')} must be finite and >= 0")
+    if not hasattr(lmp, "simulate_rover"):
+        sys.exit("repeatability: this lmp module was built without MuJoCo")
+    try:
+        with open(os.path.join(args.dataset, "dataset.json")) as f:
+            setup = json.load(f).get("setup")
+        if setup not in STEERING:
+            sys.exit(f"repeatability: {args.dataset} is a {setup} dataset; this drives the rover setups")
+        dataset = lmp.Dataset(args.dataset)
+    except (OSError, json.JSONDecodeError, lmp.Error) as e:
+        sys.exit(f"repeatability: {args.dataset}: {e}")
+    columns = dataset.columns()
+    if "end_pose" not in columns:
+        sys.exit(f"repeatability: {args.dataset} records no end poses, so its chains cannot be told apart")
+    candidates = first_motions(columns, args.split)
+    if len(candidates) == 0:
+        sys.exit(f"repeatability: {args.dataset} has no motions on its {args.split} terrains")
+    chosen = np.random.default_rng(args.seed).permutation(candidates)[:args.motions]
+    options = {"dataset": os.path.basename(os.path.normpath(args.dataset)), "split": args.split, "repeats": args.repeats,
+               "position_noise": args.position_noise, "heading_noise": args.heading_noise, "seed": args.seed}
+    runs = read_runs(args.out, options)
+    todo = sorted((int(r) for r in chosen if int(r) not in runs), key=lambda r: (columns["terrain"][r], r))
+    cache, lock = {}, threading.Lock()
+    started, done = time.monotonic(), 0
+    pool = concurrent.futures.ThreadPoolExecutor(args.threads)
+    try:
+        with open(args.out, "a") as out:
+            jobs = [pool.submit(drive, dataset, columns, r, args.repeats, (args.position_noise, args.heading_noise),
+                                args.seed, cache, lock) for r in todo]
+            for job in concurrent.futures.as_completed(jobs):
+                run = job.result()
+                out.write(json.dumps(run) + "\n")
+                out.flush()
+                runs[run["record"]] = run
+                done += 1
+                left = (time.monotonic() - started) / done * (len(todo) - done)
+                bar = "#" * (30 * done // len(todo))
+                print(f"\r[{bar:<30}] {done}/{len(todo)} motions, {left / 60:.0f} min left", end="", file=sys.stderr)
+    finally:
+        pool.shutdown(cancel_futures=True)  # on an interruption, what is written stays and the rest waits
+    if todo:
+        print(file=sys.stderr)
+    runs = {r: runs[r] for r in map(int, chosen)}  # the chosen ones only, if fewer are asked than are kept
+    summary = summarise(dataset, columns, runs, args.model)
+    summary["options"] = {**options, "motions": len(runs)}
+    print_summary(summary, args.repeats)
+    if args.summary:
+        with open(args.summary, "w") as f:
+            json.dump(summary, f, indent=1)
+            f.write("\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,83 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# Copyright (c) 2026 the lmp authors
+"""python/repeatability.py: its AUC against counting every pair, its choice of chain starts on a
+hand-made dataset, resuming a cut-off file, and a short run on data/rover-se2 in MuJoCo."""
+import json
+import os
+import sys
+
+import numpy as np
+import pytest
+
+import lmp
+
+ROOT = os.environ.get("LMP_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "python"))
+import repeatability  # noqa: E402
+
+OPTIONS = {"dataset": "rover-se2", "split": "evaluation", "repeats": 2, "position_noise": 0.005,
+           "heading_noise": 0.01, "seed": 0}
+
+
+def test_auc_counts_every_pair_ties_half():
+    rng = np.random.default_rng(3)
+    scores = rng.integers(0, 5, 200) / 4  # many ties
+    labels = rng.random(200) < 0.3
+    pos, neg = scores[labels], scores[~labels]
+    pairs = (pos[:, None] > neg[None, :]).sum() + 0.5 * (pos[:, None] == neg[None, :]).sum()
+    assert repeatability.auc(scores, labels) == pytest.approx(pairs / (len(pos) * len(neg)), abs=1e-12)
+    assert np.isnan(repeatability.auc([0.1, 0.2], [True, True]))
+
+
+def test_chain_starts_on_the_split():
+    # Records 0-2 chain (each starts where the one before ended), 3 starts afresh, 4 lies on another split.
+    pose = np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0], [5, 5, 0], [9, 9, 0]], float)
+    end = np.array([[1, 0, 0], [2, 0, 0], [3, 0, 1], [6, 5, 0], [9, 8, 0]], float)
+    columns = {"pose": pose, "end_pose": end, "split": np.array([2, 2, 2, 2, 0]),
+               "split_names": ["train", "validation", "evaluation"]}
+    assert list(repeatability.first_motions(columns, "evaluation")) == [0, 3]
+    assert list(repeatability.first_motions(columns, "train")) == [4]
+    assert repeatability.target_of((1.0, 2.0, np.pi / 2), (0.5, 0.1)) == pytest.approx((0.9, 2.5))
+
+
+def test_a_cut_off_file_resumes_from_its_last_whole_line(tmp_path):
+    path = tmp_path / "runs.jsonl"
+    assert repeatability.read_runs(str(path), OPTIONS) == {}
+    whole = json.dumps({"record": 7, "success": [True, False]})
+    with open(path, "a") as f:
+        f.write(whole + "\n" + '{"record": 9, "succ')  # killed while writing record 9
+    assert list(repeatability.read_runs(str(path), OPTIONS)) == [7]
+    assert path.read_text().splitlines()[1:] == [whole]
+    with pytest.raises(SystemExit, match=r"other options \(repeats\)"):
+        repeatability.read_runs(str(path), {**OPTIONS, "repeats": 3})
+    (tmp_path / "other.json").write_text('{"format": "lmp-motions"}\n')
+    with pytest.raises(SystemExit, match="not a repeatability file"):
+        repeatability.read_runs(str(tmp_path / "other.json"), OPTIONS)
+
+
+@pytest.mark.skipif(not hasattr(lmp, "simulate_rover"), reason="the module was built without MuJoCo")
+def test_a_short_run_resumes_and_counts_what_it_drove(tmp_path, capsys):
+    data, out, summary = os.path.join(ROOT, "data", "rover-se2"), str(tmp_path / "runs.jsonl"), str(tmp_path / "s.json")
+    common = [data, "--out", out, "--repeats", "2", "--threads", "2", "--summary", summary]
+    repeatability.main(common + ["--motions", "3"])
+    first = open(out).read().splitlines()
+    repeatability.main(common + ["--motions", "5", "--model", os.path.join(ROOT, "models", "rover-se2.safetensors")])
+    lines = open(out).read().splitlines()
+    assert len(first) == 4 and len(lines) == 6 and lines[:4] == first  # two more driven, the first three kept
+    runs = [json.loads(line) for line in lines[1:]]
+    d = lmp.Dataset(data)
+    c = d.columns()
+    ids = [r["record"] for r in runs]
+    assert all(c["split"][i] == 2 for i in ids)
+    result = json.load(open(summary))["all"]
+    assert result["motions"] == 5 and result["recorded_success"] == pytest.approx(c["success"][ids].mean())
+    assert result["repeat_success"] == pytest.approx(np.mean([r["success"] for r in runs]))
+    assert 0 <= result["model_brier_on_repeat_rate"] <= 1
+    assert "5 motions x 2 repeats" in capsys.readouterr().out
+    with pytest.raises(SystemExit, match="diffdrive dataset"):
+        repeatability.main([os.path.join(ROOT, "data", "diffdrive"), "--out", str(tmp_path / "d.jsonl")])
+    with pytest.raises(SystemExit, match="no end poses"):
+        repeatability.main([os.path.join(ROOT, "data", "rover"), "--out", str(tmp_path / "r.jsonl")])
+    with pytest.raises(SystemExit):  # argparse: exit code 2 with its message
+        repeatability.main(common + ["--repeats", "1"])
+    assert "--repeats at least 2" in capsys.readouterr().err
