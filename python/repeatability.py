@@ -143,6 +143,11 @@ def summarise(dataset, columns, runs, model):
             out["model_auc_on_recorded"] = auc(p, rec)
             out["model_auc_on_repeats"] = auc(np.repeat(p, k), r.ravel())
             out["model_brier_on_repeat_rate"] = float(np.mean((p - r.mean(axis=1)) ** 2))
+            # The model's confident misses: does the motion fail again (a model error) or mostly
+            # succeed (the recorded outcome was the unlucky one)?
+            for name, wrong in (("confident_failures", (p >= 0.9) & ~rec), ("rejected_successes", (p < 0.5) & rec)):
+                out[name] = {"motions": int(wrong.sum()),
+                             "repeat_success": float(r[wrong].mean()) if wrong.any() else math.nan}
         durations = [np.array(runs[i]["duration"])[np.array(runs[i]["success"])] for i in ids[rows]]
         spreads = [d.std() for d in durations if len(d) >= 2]
         out["duration_spread_median_s"] = float(np.median(spreads)) if spreads else math.nan
@@ -165,6 +170,10 @@ def print_summary(summary, repeats):
     if "model_auc_on_recorded" in a:
         print(f"  model AUC: {a['model_auc_on_recorded']:.3f} on the recorded labels, {a['model_auc_on_repeats']:.3f} "
               f"on the repeats; Brier against the repeat rate {a['model_brier_on_repeat_rate']:.4f}")
+    if "confident_failures" in a:
+        cf, rs = a["confident_failures"], a["rejected_successes"]
+        print(f"  recorded failures the model predicted >= 0.9: {cf['motions']}, their repeats succeed {cf['repeat_success']:.1%}; "
+              f"recorded successes it predicted < 0.5: {rs['motions']}, their repeats succeed {rs['repeat_success']:.1%}")
     print(f"  duration spread (median std of a motion's successful repeats): {a['duration_spread_median_s']:.2f} s")
     header = "family        motions  success  mixed  ceiling AUC" + ("  model AUC" if "model_auc_on_recorded" in a else "")
     print(header)

@@ -73,6 +73,11 @@ def test_a_short_run_resumes_and_counts_what_it_drove(tmp_path, capsys):
     assert result["motions"] == 5 and result["recorded_success"] == pytest.approx(c["success"][ids].mean())
     assert result["repeat_success"] == pytest.approx(np.mean([r["success"] for r in runs]))
     assert 0 <= result["model_brier_on_repeat_rate"] <= 1
+    net = lmp.Network("rover-se2", os.path.join(ROOT, "models", "rover-se2.safetensors"))
+    p = net.predict(*d.samples(ids))[:, 0]
+    recorded = c["success"][ids]
+    assert result["confident_failures"]["motions"] == int(np.sum((p >= 0.9) & ~recorded))
+    assert result["rejected_successes"]["motions"] == int(np.sum((p < 0.5) & recorded))
     assert "5 motions x 2 repeats" in capsys.readouterr().out
     with pytest.raises(SystemExit, match="diffdrive dataset"):
         repeatability.main([os.path.join(ROOT, "data", "diffdrive"), "--out", str(tmp_path / "d.jsonl")])
