@@ -137,7 +137,10 @@ def summarise(dataset, columns, runs, model):
                "mixed_outcomes": float(np.mean(np.any(r != rec[:, None], axis=1))),
                "repeat_agrees_with_recorded": float(np.mean(r == rec[:, None])),
                "ceiling_auc_on_recorded": auc(r.mean(axis=1), rec),
-               "ceiling_auc_on_repeats": auc(others.ravel(), r.ravel())}
+               "ceiling_auc_on_repeats": auc(others.ravel(), r.ravel()),
+               # Estimated from fewer repeats the rates are noisier: how far the estimate still climbs.
+               "ceiling_auc_on_recorded_by_repeats": {str(j): auc(r[:, :j].mean(axis=1), rec)
+                                                      for j in sorted({1, 2, 4, k}) if j <= k}}
         if predicted is not None:
             p = predicted[rows]
             out["model_auc_on_recorded"] = auc(p, rec)
@@ -167,6 +170,8 @@ def print_summary(summary, repeats):
           f"recorded outcome {a['repeat_agrees_with_recorded']:.1%} of the time")
     print(f"  ceiling AUC (each motion's repeat success rate): {a['ceiling_auc_on_recorded']:.3f} on the recorded "
           f"labels, {a['ceiling_auc_on_repeats']:.3f} on the repeats (leave one out)")
+    climb = ", ".join(f"{j}: {v:.3f}" for j, v in a["ceiling_auc_on_recorded_by_repeats"].items())
+    print(f"  the ceiling on the recorded labels from the first j repeats ({climb})")
     if "model_auc_on_recorded" in a:
         print(f"  model AUC: {a['model_auc_on_recorded']:.3f} on the recorded labels, {a['model_auc_on_repeats']:.3f} "
               f"on the repeats; Brier against the repeat rate {a['model_brier_on_repeat_rate']:.4f}")

@@ -73,6 +73,7 @@ def test_a_short_run_resumes_and_counts_what_it_drove(tmp_path, capsys):
     assert result["motions"] == 5 and result["recorded_success"] == pytest.approx(c["success"][ids].mean())
     assert result["repeat_success"] == pytest.approx(np.mean([r["success"] for r in runs]))
     assert 0 <= result["model_brier_on_repeat_rate"] <= 1
+    assert list(result["ceiling_auc_on_recorded_by_repeats"]) == ["1", "2"]
     net = lmp.Network("rover-se2", os.path.join(ROOT, "models", "rover-se2.safetensors"))
     p = net.predict(*d.samples(ids))[:, 0]
     recorded = c["success"][ids]
