@@ -61,37 +61,56 @@ def target_of(pose, motion):
             y + motion[0] * math.sin(theta) + motion[1] * math.cos(theta))
 
 
+def parse_run(line, repeats):
+    """One finished motion of a RUNS file, or None if the line is not one."""
+    try:
+        run = json.loads(line)
+    except (ValueError, RecursionError):  # not JSON, not UTF-8, or nested past Python's stack
+        return None
+    ok = (isinstance(run, dict) and type(run.get("record")) is int and run["record"] >= 0
+          and all(isinstance(run.get(k), list) and len(run[k]) == repeats for k in ("success", "duration", "failure"))
+          and all(type(v) is bool for v in run["success"]) and all(isinstance(v, str) for v in run["failure"])
+          and all(type(v) in (int, float) and math.isfinite(v) for v in run["duration"]))
+    return run if ok else None
+
+
 def read_runs(path, options):
-    """The finished motions of RUNS (record id -> line); a line cut off by an interruption is
-    dropped from the file. Raises SystemExit if RUNS was made with other options."""
+    """The finished motions of RUNS (record id -> run). Only the last line may be cut off (by an
+    interruption while it was written): it is dropped from the file and driven again. Raises
+    SystemExit if RUNS is not such a file or was made with other options."""
     if not os.path.exists(path):
         with open(path, "w") as f:
             f.write(json.dumps({"format": FORMAT, **options}) + "\n")
         return {}
-    with open(path) as f:
-        text = f.read()
-    lines = text.split("\n")
+    with open(path, "rb") as f:
+        data = f.read()
+    lines = data.split(b"\n")
     try:
         header = json.loads(lines[0])
-    except json.JSONDecodeError:
-        sys.exit(f"repeatability: {path} is not a repeatability file (its first line is not JSON)")
-    if header.get("format") != FORMAT:
-        sys.exit(f"repeatability: {path} is not a repeatability file (format {header.get('format')!r})")
-    differing = [k for k in options if k != "motions" and header.get(k) != options[k]]
+    except (ValueError, RecursionError):
+        header = None
+    if not isinstance(header, dict) or header.get("format") != FORMAT:
+        sys.exit(f"repeatability: {path} is not a repeatability file (its first line is not a {FORMAT} header)")
+    differing = [k for k in options if header.get(k) != options[k]]
     if differing:
         sys.exit(f"repeatability: {path} was made with other options ({', '.join(differing)}); "
                  "use those or another --out")
     runs, kept = {}, len(lines[0]) + 1
-    for line in lines[1:]:
-        try:
-            run = json.loads(line)
-            runs[int(run["record"])] = run
-            kept += len(line) + 1
-        except (json.JSONDecodeError, KeyError, TypeError, ValueError):
-            break  # the interrupted tail: everything from here on is driven again
-    if kept < len(text):
-        with open(path, "r+") as f:
-            f.truncate(kept)
+    for number, line in enumerate(lines[1:], start=2):
+        run = parse_run(line, options["repeats"])
+        if run is None:
+            if any(rest.strip() for rest in lines[number:]):
+                sys.exit(f"repeatability: {path}: line {number} is not a finished motion, and lines follow it; "
+                         "mend or remove it")
+            break
+        runs[run["record"]] = run
+        kept += len(line) + 1
+    if kept != len(data):  # drop a cut-off line, or end a whole last line that lost its newline
+        with open(path, "r+b") as f:
+            f.truncate(min(kept, len(data)))
+            if kept > len(data):
+                f.seek(0, os.SEEK_END)
+                f.write(b"\n")
     return runs
 
 

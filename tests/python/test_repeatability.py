@@ -40,19 +40,59 @@ def test_chain_starts_on_the_split():
     assert repeatability.target_of((1.0, 2.0, np.pi / 2), (0.5, 0.1)) == pytest.approx((0.9, 2.5))
 
 
+def line(record):
+    return json.dumps({"record": record, "success": [True, False], "duration": [1.5, 0.0], "failure": ["none", "stuck"]})
+
+
 def test_a_cut_off_file_resumes_from_its_last_whole_line(tmp_path):
     path = tmp_path / "runs.jsonl"
     assert repeatability.read_runs(str(path), OPTIONS) == {}
-    whole = json.dumps({"record": 7, "success": [True, False]})
+    header = path.read_text()
     with open(path, "a") as f:
-        f.write(whole + "\n" + '{"record": 9, "succ')  # killed while writing record 9
+        f.write(line(7) + "\n" + '{"record": 9, "succ')  # killed while writing record 9
     assert list(repeatability.read_runs(str(path), OPTIONS)) == [7]
-    assert path.read_text().splitlines()[1:] == [whole]
+    assert path.read_text() == header + line(7) + "\n"
+    path.write_text(header + line(7))  # killed between a line and its newline: the line is kept
+    assert list(repeatability.read_runs(str(path), OPTIONS)) == [7]
+    assert path.read_text() == header + line(7) + "\n"
+    # A broken line with whole lines after it is not an interruption: nothing is dropped.
+    path.write_text(header + '{"record": 8}\n' + line(7) + "\n")
+    with pytest.raises(SystemExit, match="line 2 is not a finished motion, and lines follow it"):
+        repeatability.read_runs(str(path), OPTIONS)
+    assert path.read_text() == header + '{"record": 8}\n' + line(7) + "\n"
     with pytest.raises(SystemExit, match=r"other options \(repeats\)"):
         repeatability.read_runs(str(path), {**OPTIONS, "repeats": 3})
     (tmp_path / "other.json").write_text('{"format": "lmp-motions"}\n')
     with pytest.raises(SystemExit, match="not a repeatability file"):
         repeatability.read_runs(str(tmp_path / "other.json"), OPTIONS)
+
+
+def test_mangled_files_give_a_message_or_a_shorter_resume(tmp_path):
+    # Random cuts, flips and splices of a good file: read_runs returns motions of the right shape
+    # or exits with a message; it never raises anything else.
+    path = tmp_path / "runs.jsonl"
+    repeatability.read_runs(str(path), OPTIONS)
+    good = path.read_bytes() + "".join(line(r) + "\n" for r in range(5)).encode()
+    rng = np.random.default_rng(1)
+    pieces = [b"[" * 100000, b"\xff\xfe", b"1e999", b'"record": -1', b"NaN", b"\n", b"true"]
+    for _ in range(300):
+        data = bytearray(good)
+        for _ in range(rng.integers(1, 4)):
+            at = int(rng.integers(0, len(data)))
+            kind = rng.integers(0, 3)
+            if kind == 0:
+                del data[at:]
+            elif kind == 1:
+                data[at] = int(rng.integers(0, 256))
+            else:
+                data[at:at] = pieces[rng.integers(0, len(pieces))]
+        path.write_bytes(bytes(data))
+        try:
+            runs = repeatability.read_runs(str(path), OPTIONS)
+        except SystemExit as e:
+            assert str(e).startswith("repeatability: ")
+            continue
+        assert all(type(r) is int and r >= 0 and len(run["success"]) == 2 for r, run in runs.items())
 
 
 @pytest.mark.skipif(not hasattr(lmp, "simulate_rover"), reason="the module was built without MuJoCo")
