@@ -78,11 +78,19 @@ int train_with(const Command& c, const data::Dataset& d) {
       c.fail("--regression-weight must be finite and not negative, got " + c.text("regression-weight"));
     }
   }
+  if (c.is_set("train-terrains")) {
+    const auto train_terrains = std::count_if(d.manifest.terrains.begin(), d.manifest.terrains.end(),
+                                              [](const data::TerrainRef& t) { return t.split == data::Split::train; });
+    o.train_terrains = c.count("train-terrains", train_terrains);
+  }
   o.checkpoint = c.text("out") + ".checkpoint";
   auto net = std::make_unique<typename Setup::Net>();
   if (std::filesystem::exists(o.checkpoint)) std::cout << "resuming from " << o.checkpoint.string() << "\n";
   std::cout << "training " << Setup::Net::Arch::name << " (" << Setup::Net::parameter_count << " parameters) on "
-            << set.split(data::Split::train).size() << " motions, validating on " << set.split(data::Split::validation).size()
+            << (o.train_terrains ? data::first_terrains(d, set.split(data::Split::train), *o.train_terrains)
+                                 : set.split(data::Split::train)).size()
+            << " motions" << (o.train_terrains ? " of the first " + std::to_string(*o.train_terrains) + " training terrains" : "")
+            << ", validating on " << set.split(data::Split::validation).size()
             << "\n";
   std::unique_ptr<ProgressBar> bar;
   int epoch = 0;
@@ -271,6 +279,7 @@ Command train_command() {
       .option("lr", "LR", "Adam learning rate", "0.001")
       .option("patience", "P", "epochs without a better validation loss before stopping", "4")
       .option("lr-decay", "F", "multiplies the learning rate after each epoch without a better validation loss", "1")
+      .option("train-terrains", "N", "train on the first N training terrains only (default: all)")
       .option("regression-weight", "W", "weight of the regression's squared error (default: 0.25 rover, 1 diffdrive)")
       .option("seed", "S", "random seed (initialisation, shuffling, dropout)", "0")
       .option("threads", "T", "worker threads", "1");

@@ -266,3 +266,20 @@ TEST_CASE("training checkpoint: the bytes round-trip exactly; malformed ones rai
   const std::vector<lmp::nn::FloatTensor> tensors{{"w", {1}, values}};
   CHECK_THROWS_WITH_AS(parse(lmp::nn::encode_safetensors(tensors, {})), doctest::Contains("no tensor 'parameters'"), lmp::Error);
 }
+
+TEST_CASE("training set: first_terrains keeps the records of the first terrains their records use") {
+  lmp::data::Dataset d;
+  d.manifest = lmp::data::Manifest::of<lmp::RoverSetup>();
+  d.manifest.terrains.resize(5);  // terrain 1 holds no record of ids: it is not counted
+  d.motions.resize(9);
+  const std::vector<std::uint32_t> terrain_of{4, 0, 2, 0, 3, 2, 4, 1, 0};
+  for (std::size_t i = 0; i < d.motions.size(); ++i) d.motions[i].terrain = terrain_of[i];
+  const std::vector<std::size_t> ids{0, 1, 2, 3, 4, 5, 6, 8};  // not 7, the one on terrain 1
+  // By hand: the terrains used are 0, 2, 3, 4; the first two are 0 and 2.
+  CHECK(lmp::data::first_terrains(d, ids, 2) == std::vector<std::size_t>{1, 2, 3, 5, 8});
+  CHECK(lmp::data::first_terrains(d, ids, 1) == std::vector<std::size_t>{1, 3, 8});
+  CHECK(lmp::data::first_terrains(d, ids, 4) == ids);
+  CHECK_THROWS_WITH_AS((void)lmp::data::first_terrains(d, ids, 5), "training: asked for 5 training terrains, the dataset has 4",
+                       lmp::Error);
+  CHECK_THROWS_AS((void)lmp::data::first_terrains(d, ids, 0), lmp::Error);
+}

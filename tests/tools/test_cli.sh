@@ -669,6 +669,12 @@ def read(path):
 (m1, w1), (m2, w2) = read(sys.argv[1]), read(sys.argv[2])
 assert w1 == w2 and m1["learning_rate_decay"] == "1" and m2["learning_rate_decay"] == "0.5", (m1, m2)
 PY
+# ds1 has one training terrain: training on the first one is training on all of them.
+expect_success "train on the first training terrain" train --train-terrains 1 --out "$dir/m2t.safetensors"
+grep -q "motions of the first 1 training terrains" "$dir/out" && cmp -s "$dir/m1.safetensors" "$dir/m2t.safetensors" && ok ||
+  bad "train --train-terrains 1 on one training terrain: says so, and gives the weights of all ($(cat "$dir/out"))"
+expect_error "train: more training terrains than the dataset has" "--train-terrains must be in [1, 1], got 2" \
+  train --train-terrains 2 --out "$dir/m3.safetensors"
 # Killed (-9) once its first epoch's checkpoint exists, the same command resumes there and
 # writes what the uninterrupted run writes; a run with other options refuses the checkpoint.
 rm -f "$dir"/m4.safetensors*

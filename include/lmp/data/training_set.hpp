@@ -130,6 +130,9 @@ struct FitOptions {
   double learning_rate_decay = 1;
   std::optional<double> regression_weight{};  ///< of the squared error in the loss; default: the setup's
   std::optional<bool> mirror{};  ///< add the mirrored training motions; default: if the setup is mirror-symmetric
+  /// Train on the first this many training terrains only (in the manifest's order; default:
+  /// all), e.g. to measure how the model grows with its data.
+  std::optional<std::size_t> train_terrains{};
   /// Where to save a TrainingCheckpoint after every epoch (none if empty); if the file exists,
   /// training resumes from it, and gives what the uninterrupted run would have given.
   std::filesystem::path checkpoint{};
@@ -215,6 +218,23 @@ inline double scheduled_learning_rate(const FitOptions& o, std::span<const Epoch
   return rate;
 }
 
+/// The records of `ids` that lie on the first `count` of the terrains they lie on (in the
+/// manifest's order). \throws lmp::Error if they lie on fewer terrains, or count is 0.
+inline std::vector<std::size_t> first_terrains(const Dataset& d, std::vector<std::size_t> ids, std::size_t count) {
+  std::vector<bool> used(d.manifest.terrains.size(), false);
+  for (const std::size_t i : ids) used[d.motions[i].terrain] = true;
+  const auto available = std::size_t(std::count(used.begin(), used.end(), true));
+  if (count < 1 || count > available) {
+    throw Error("training: asked for " + std::to_string(count) + " training terrains, the dataset has " + std::to_string(available));
+  }
+  std::vector<bool> kept(used.size(), false);
+  for (std::size_t t = 0, taken = 0; taken < count; ++t) {
+    if (used[t]) kept[t] = true, ++taken;
+  }
+  std::erase_if(ids, [&](std::size_t i) { return !kept[d.motions[i].terrain]; });
+  return ids;
+}
+
 /// Trains `net` from He initialisation on the training terrains with Adam, shuffling every
 /// epoch, and keeps the parameters of the epoch with the lowest validation loss (early stopping
 /// after `patience` epochs without improvement). Deterministic for a seed and thread count.
@@ -238,6 +258,7 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
   auto train = set.split(Split::train);
   const auto validation = set.split(Split::validation);
   if (train.empty() || validation.empty()) throw Error("training: the dataset needs train and validation terrains");
+  if (o.train_terrains) train = first_terrains(set.dataset(), std::move(train), *o.train_terrains);
 
   nn::initialise(net, o.seed);
   if constexpr (requires { Setup::training_motion_scale; }) {  // inputs of order 1 train better
