@@ -301,12 +301,16 @@ py::dict simulate_rover(const lmp::Heightmap& map, const py::handle& states, con
     if (!map.contains(q.at(i, 0), q.at(i, 1))) throw lmp::Error("states[" + std::to_string(i) + "] lies off the map");
     poses.push_back({q.at(i, 0), q.at(i, 1), q.at(i, 2)});
   }
+  lmp::Pose2<double> rest;
   const auto run = [&] {
     py::gil_scoped_release release;
     lmp::sim::RoverSimulator simulator(map, p);
-    return lmp::sim::execute_waypoints(simulator, poses);
+    rest = simulator.settle(poses.front());
+    return lmp::sim::drive_waypoints(simulator, poses);
   }();
-  return run_dict(run);
+  py::dict out = run_dict(run);
+  out["start"] = py::make_tuple(rest.x, rest.y, rest.theta);  // where it came to rest, not quite states[0]
+  return out;
 }
 #endif
 
@@ -490,14 +494,15 @@ PYBIND11_MODULE(lmp, m) {
 #ifdef LMP_HAVE_MUJOCO
   m.def("simulate_rover", &simulate_rover, py::arg("map"), py::arg("states"), py::arg("steering") = "towards_target",
         "Drives the rover (MuJoCo) from states[0] to each of states[1:] (x, y, theta) in turn, steering "
-        "'towards_target' (the rover setup) or 'along_line' (rover-se2); the dict of simulate_diffdrive.");
+        "'towards_target' (the rover setup) or 'along_line' (rover-se2); the dict of simulate_diffdrive, and start: "
+        "the pose where the rover came to rest when put down at states[0].");
 #endif
 
   py::class_<Dataset>(m, "Dataset", "An lmp dataset directory (lmp collect).")
       .def(py::init<const std::string&>(), py::arg("path"))
       .def_property_readonly("setup", &Dataset::setup)
       .def("__len__", &Dataset::size)
-      .def_property_readonly("terrains", &Dataset::terrains, "How many terrains the records were collected on.")
+      .def_property_readonly("terrain_count", &Dataset::terrains, "How many terrains the records were collected on.")
       .def("terrain", &Dataset::terrain, py::arg("index"), "Terrain index as the collector generated it (a Heightmap).")
       .def("terrain_kind", &Dataset::terrain_kind, py::arg("index"), "Terrain index's family name, or 'obstacles'.")
       .def("columns", &Dataset::columns, "The records as numpy arrays: pose, motion, success, regression, terrain, split, failure.")

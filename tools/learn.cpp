@@ -78,20 +78,25 @@ int train_with(const Command& c, const data::Dataset& d) {
       c.fail("--regression-weight must be finite and not negative, got " + c.text("regression-weight"));
     }
   }
+  auto train = set.split(data::Split::train);
   if (c.is_set("train-terrains")) {
-    const auto train_terrains = std::count_if(d.manifest.terrains.begin(), d.manifest.terrains.end(),
-                                              [](const data::TerrainRef& t) { return t.split == data::Split::train; });
-    o.train_terrains = c.count("train-terrains", train_terrains);
+    const std::int64_t asked = c.integer("train-terrains");
+    const auto has = std::count_if(d.manifest.terrains.begin(), d.manifest.terrains.end(),
+                                   [](const data::TerrainRef& t) { return t.split == data::Split::train; });
+    if (asked < 1 || asked > has) {
+      c.fail("--train-terrains must be in [1, " + std::to_string(has) + "] (the dataset's training terrains), got " +
+             c.text("train-terrains"));
+    }
+    o.train_terrains = std::size_t(asked);
+    train = data::first_terrains(d, std::move(train), *o.train_terrains);
   }
   o.checkpoint = c.text("out") + ".checkpoint";
   auto net = std::make_unique<typename Setup::Net>();
   if (std::filesystem::exists(o.checkpoint)) std::cout << "resuming from " << o.checkpoint.string() << "\n";
   std::cout << "training " << Setup::Net::Arch::name << " (" << Setup::Net::parameter_count << " parameters) on "
-            << (o.train_terrains ? data::first_terrains(d, set.split(data::Split::train), *o.train_terrains)
-                                 : set.split(data::Split::train)).size()
-            << " motions" << (o.train_terrains ? " of the first " + std::to_string(*o.train_terrains) + " training terrains" : "")
-            << ", validating on " << set.split(data::Split::validation).size()
-            << "\n";
+            << train.size() << " motions"
+            << (o.train_terrains ? " of the first " + std::to_string(*o.train_terrains) + " training terrains" : "")
+            << ", validating on " << set.split(data::Split::validation).size() << "\n";
   std::unique_ptr<ProgressBar> bar;
   int epoch = 0;
   std::size_t previous = 0;
@@ -125,6 +130,7 @@ int train_with(const Command& c, const data::Dataset& d) {
                                           {"seed", std::to_string(o.seed)},
                                           {"threads", std::to_string(o.threads)},
                                           {"lmp_version", std::string(version_string)}};
+  if (o.train_terrains) meta["train_terrains"] = std::to_string(*o.train_terrains);
   nn::save_weights(*net, c.text("out"), meta);
   std::filesystem::remove(o.checkpoint);  // the model holds what it was for
   std::cout << "wrote " << c.text("out") << ": epoch " << best->epoch << " of " << reports.size()
@@ -279,7 +285,7 @@ Command train_command() {
       .option("lr", "LR", "Adam learning rate", "0.001")
       .option("patience", "P", "epochs without a better validation loss before stopping", "4")
       .option("lr-decay", "F", "multiplies the learning rate after each epoch without a better validation loss", "1")
-      .option("train-terrains", "N", "train on the first N training terrains only (default: all)")
+      .option("train-terrains", "N", "train on the first N training terrains only, in the dataset's order (rover-se2: 11 per round of its families) (default: all)")
       .option("regression-weight", "W", "weight of the regression's squared error (default: 0.25 rover, 1 diffdrive)")
       .option("seed", "S", "random seed (initialisation, shuffling, dropout)", "0")
       .option("threads", "T", "worker threads", "1");

@@ -279,7 +279,29 @@ TEST_CASE("training set: first_terrains keeps the records of the first terrains 
   CHECK(lmp::data::first_terrains(d, ids, 2) == std::vector<std::size_t>{1, 2, 3, 5, 8});
   CHECK(lmp::data::first_terrains(d, ids, 1) == std::vector<std::size_t>{1, 3, 8});
   CHECK(lmp::data::first_terrains(d, ids, 4) == ids);
-  CHECK_THROWS_WITH_AS((void)lmp::data::first_terrains(d, ids, 5), "training: asked for 5 training terrains, the dataset has 4",
+  CHECK_THROWS_WITH_AS((void)lmp::data::first_terrains(d, ids, 5), "training: asked for the first 5 training terrains, the dataset's records lie on 4",
                        lmp::Error);
   CHECK_THROWS_AS((void)lmp::data::first_terrains(d, ids, 0), lmp::Error);
+}
+
+TEST_CASE("training set: fit() on the first training terrain trains on its motions, and its checkpoint says so") {
+  lmp::data::Dataset d = rule_dataset(120);
+  d.manifest.terrains.push_back(d.manifest.terrains[0]);  // a second training terrain: terrain 2
+  std::size_t on_first = 0;
+  for (std::size_t i = 0; i < d.motions.size(); ++i) {
+    if (d.motions[i].terrain == 0 && i % 2 == 0) d.motions[i].terrain = 2;
+    on_first += d.motions[i].terrain == 0;
+  }
+  const lmp::data::TrainingSet<lmp::RoverSetup> set(d);
+  const lmp::test::TempDir dir;
+  lmp::data::FitOptions o;
+  o.epochs = 1, o.batch = 16, o.threads = 2, o.train_terrains = 1, o.checkpoint = dir / "model.checkpoint";
+  std::size_t total = 0;
+  auto net = std::make_unique<lmp::RoverSetup::Net>();
+  (void)lmp::data::fit<lmp::RoverSetup>(*net, set, o, [&](std::size_t, std::size_t n) { total = n; }, {});
+  REQUIRE(on_first > 0);
+  CHECK(total == 2 * on_first);  // terrain 0's motions and their mirror images, none of terrain 2's
+  o.train_terrains.reset();
+  CHECK_THROWS_WITH_AS((void)lmp::data::fit<lmp::RoverSetup>(*net, set, o, {}, {}),
+                       doctest::Contains("with train_terrains 1, this one has all"), lmp::Error);
 }

@@ -181,6 +181,7 @@ def test_rover_runs_in_mujoco():
     assert run["success"] and run["motions_success"] == [True, True], run
     assert np.hypot(*(run["motions_end"][:, :2] - [(1.4, 1.5), (1.4, 1.9)]).T).max() < 0.05
     assert all(0 < d < 10 for d in run["motions_duration"])
+    assert np.hypot(run["start"][0] - 1.0, run["start"][1] - 1.5) < 0.01 and abs(run["start"][2]) < 0.02  # rests where put
     heights = np.zeros((150, 150), dtype=np.float32)
     heights[:, 80:] = 0.5
     wall = lmp.Heightmap(heights, 0.02)
@@ -231,7 +232,7 @@ def test_datasets_and_their_patches():
     import json
     with open(os.path.join(ROOT, "data", "rover", "dataset.json")) as f:
         refs = json.load(f)["terrains"]
-    assert d.terrains == len(refs) == 12
+    assert d.terrain_count == len(refs) == 12
     for t in (0, 7):
         p = refs[t]["parameters"]
         expected = lmp.generate_terrain(p["family"], p["size"], p["cells"], p["max_height"], p["seed"])

@@ -29,6 +29,24 @@ def test_auc_counts_every_pair_ties_half():
     assert np.isnan(repeatability.auc([0.1, 0.2], [True, True]))
 
 
+def test_figures_of_three_motions_counted_by_hand():
+    f = repeatability.figures([[True, True], [True, False], [False, False]], [True, False, False],
+                              predicted=[0.95, 0.95, 0.2], durations=[np.array([1.0, 3.0]), np.array([2.0]), np.array([])],
+                              start_offsets=np.array([[0.01, 0.03], [0.02, 0.02], [0.0, 0.04]]))
+    assert f["recorded_success"] == pytest.approx(1 / 3) and f["repeat_success"] == 0.5
+    assert f["outcome_changes_by_repeats"] == {"1": pytest.approx(1 / 3), "2": pytest.approx(1 / 3)}
+    assert f["repeat_agrees_with_recorded"] == pytest.approx(5 / 6) and f["repeat_pairs_agree"] == pytest.approx(2 / 3)
+    # Ceiling from 2 repeats: rates 1, 0.5, 0 rank the one success first; from 1: 1, 1, 0 tie it with a failure.
+    assert f["ceiling_auc"] == 1.0 and f["ceiling_auc_by_repeats"]["1"] == 0.75
+    assert f["model_auc"] == 0.75 and f["model_brier_on_repeat_rate"] == pytest.approx(0.245 / 3)
+    assert f["confident_failures"] == {"motions": 1, "repeat_success": 0.5}
+    assert f["refused_successes"] == {"motions": 0, "repeat_success": None}
+    assert f["duration_spread_median_s"] == pytest.approx(np.sqrt(2)) and f["start_offset_m"]["median"] == pytest.approx(0.02)
+    low, high = f["ceiling_auc_ci95"]
+    assert 0 <= low <= high <= 1
+    assert repeatability.json_safe({"a": [float("nan"), 1.0], "b": {"c": float("nan")}}) == {"a": [None, 1.0], "b": {"c": None}}
+
+
 def test_chain_starts_on_the_split():
     # Records 0-2 chain (each starts where the one before ended), 3 starts afresh, 4 lies on another split.
     pose = np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0], [5, 5, 0], [9, 9, 0]], float)
@@ -113,17 +131,20 @@ def test_a_short_run_resumes_and_counts_what_it_drove(tmp_path, capsys):
     assert result["motions"] == 5 and result["recorded_success"] == pytest.approx(c["success"][ids].mean())
     assert result["repeat_success"] == pytest.approx(np.mean([r["success"] for r in runs]))
     assert 0 <= result["model_brier_on_repeat_rate"] <= 1
-    assert list(result["ceiling_auc_on_recorded_by_repeats"]) == ["1", "2"]
+    assert list(result["ceiling_auc_by_repeats"]) == ["1", "2"]
+    assert result["start_offset_m"]["median"] < 0.05  # the repeats' starts are recorded: near the recorded one
     net = lmp.Network("rover-se2", os.path.join(ROOT, "models", "rover-se2.safetensors"))
     p = net.predict(*d.samples(ids))[:, 0]
     recorded = c["success"][ids]
     assert result["confident_failures"]["motions"] == int(np.sum((p >= 0.9) & ~recorded))
-    assert result["rejected_successes"]["motions"] == int(np.sum((p < 0.5) & recorded))
+    assert result["refused_successes"]["motions"] == int(np.sum((p < 0.5) & recorded))
     assert "5 motions x 2 repeats" in capsys.readouterr().out
     with pytest.raises(SystemExit, match="diffdrive dataset"):
         repeatability.main([os.path.join(ROOT, "data", "diffdrive"), "--out", str(tmp_path / "d.jsonl")])
     with pytest.raises(SystemExit, match="no end poses"):
         repeatability.main([os.path.join(ROOT, "data", "rover"), "--out", str(tmp_path / "r.jsonl")])
     with pytest.raises(SystemExit):  # argparse: exit code 2 with its message
-        repeatability.main(common + ["--repeats", "1"])
-    assert "--repeats at least 2" in capsys.readouterr().err
+        repeatability.main(common + ["--repeats", "0"])
+    assert "--motions, --repeats and --threads need at least 1" in capsys.readouterr().err
+    with pytest.raises(SystemExit, match="--model /nowhere.safetensors: "):
+        repeatability.main(common + ["--motions", "5", "--model", "/nowhere.safetensors"])

@@ -673,7 +673,7 @@ PY
 expect_success "train on the first training terrain" train --train-terrains 1 --out "$dir/m2t.safetensors"
 grep -q "motions of the first 1 training terrains" "$dir/out" && cmp -s "$dir/m1.safetensors" "$dir/m2t.safetensors" && ok ||
   bad "train --train-terrains 1 on one training terrain: says so, and gives the weights of all ($(cat "$dir/out"))"
-expect_error "train: more training terrains than the dataset has" "--train-terrains must be in [1, 1], got 2" \
+expect_error "train: more training terrains than the dataset has" "--train-terrains must be in [1, 1] (the dataset's training terrains), got 2" \
   train --train-terrains 2 --out "$dir/m3.safetensors"
 # Killed (-9) once its first epoch's checkpoint exists, the same command resumes there and
 # writes what the uninterrupted run writes; a run with other options refuses the checkpoint.

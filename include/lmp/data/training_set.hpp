@@ -218,14 +218,16 @@ inline double scheduled_learning_rate(const FitOptions& o, std::span<const Epoch
   return rate;
 }
 
-/// The records of `ids` that lie on the first `count` of the terrains they lie on (in the
-/// manifest's order). \throws lmp::Error if they lie on fewer terrains, or count is 0.
+/// The records of `ids` (records of d, not mirrored copies) that lie on the first `count` of the
+/// terrains they lie on, in the manifest's order. \throws lmp::Error if they lie on fewer
+/// terrains, or count is 0.
 inline std::vector<std::size_t> first_terrains(const Dataset& d, std::vector<std::size_t> ids, std::size_t count) {
   std::vector<bool> used(d.manifest.terrains.size(), false);
-  for (const std::size_t i : ids) used[d.motions[i].terrain] = true;
+  for (const std::size_t i : ids) used.at(d.motions.at(i).terrain) = true;
   const auto available = std::size_t(std::count(used.begin(), used.end(), true));
   if (count < 1 || count > available) {
-    throw Error("training: asked for " + std::to_string(count) + " training terrains, the dataset has " + std::to_string(available));
+    throw Error("training: asked for the first " + std::to_string(count) + " training terrains, the dataset's records lie on " +
+                std::to_string(available));
   }
   std::vector<bool> kept(used.size(), false);
   for (std::size_t t = 0, taken = 0; taken < count; ++t) {
@@ -297,7 +299,8 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
       {"batch", std::to_string(o.batch)},          {"learning_rate", exact(o.learning_rate)},
       {"seed", std::to_string(o.seed)},            {"threads", std::to_string(o.threads)},
       {"regression_weight", exact(regression_weight)}, {"training_motions", std::to_string(train.size())},
-      {"motions_hash", motions_hash(set.dataset())}, {"learning_rate_decay", exact(o.learning_rate_decay)}};
+      {"motions_hash", motions_hash(set.dataset())}, {"learning_rate_decay", exact(o.learning_rate_decay)},
+      {"train_terrains", o.train_terrains ? std::to_string(*o.train_terrains) : "all"}};
   if (!o.checkpoint.empty() && std::filesystem::exists(o.checkpoint)) {
     TrainingCheckpoint saved;
     try {
@@ -306,6 +309,7 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
       throw Error(std::string(e.what()) + " (delete it to start the training again)");
     }
     saved.options.try_emplace("learning_rate_decay", exact(1));  // written before the decay existed
+    saved.options.try_emplace("train_terrains", "all");  // written before train_terrains existed
     for (const auto& [key, value] : options) {
       const auto it = saved.options.find(key);
       const std::string was = it == saved.options.end() ? "none" : it->second;

@@ -250,20 +250,28 @@ class RoverSimulator {
   int chassis_ = 0;
 };
 
-/// Runs a plan of waypoints: settles the rover at the first state (its heading), then drives
-/// to each later state's position in turn, stopping at the first motion that fails.
-/// \throws lmp::Error for an empty plan or a start off the map.
-inline PlanRun execute_waypoints(RoverSimulator& simulator, const std::vector<Pose2<double>>& states) {
+/// Drives from where the rover stands to each state's position after the first in turn,
+/// stopping at the first motion that fails (the first state is the plan's start).
+/// \throws lmp::Error for an empty plan.
+inline PlanRun drive_waypoints(RoverSimulator& simulator, const std::vector<Pose2<double>>& states) {
   if (states.empty()) throw Error("rover: a plan needs at least its start");
   PlanRun run;
   run.planned = states.size() - 1;
-  simulator.settle(states.front());
   for (std::size_t k = 1; k < states.size(); ++k) {
     const RoverOutcome o = simulator.drive_to(states[k].position());
     run.segments.push_back({o.success, int(o.failure), o.duration, o.end});
     if (!o.success) break;
   }
   return run;
+}
+
+/// Runs a plan of waypoints: settles the rover at the first state (its heading), then drives
+/// to each later state's position in turn (drive_waypoints).
+/// \throws lmp::Error for an empty plan or a start off the map.
+inline PlanRun execute_waypoints(RoverSimulator& simulator, const std::vector<Pose2<double>>& states) {
+  if (states.empty()) throw Error("rover: a plan needs at least its start");
+  simulator.settle(states.front());
+  return drive_waypoints(simulator, states);
 }
 
 }  // namespace lmp::sim
