@@ -669,10 +669,20 @@ def read(path):
 (m1, w1), (m2, w2) = read(sys.argv[1]), read(sys.argv[2])
 assert w1 == w2 and m1["learning_rate_decay"] == "1" and m2["learning_rate_decay"] == "0.5", (m1, m2)
 PY
-# ds1 has one training terrain: training on the first one is training on all of them.
+# ds1 has one training terrain: training on the first one is training on all of them (the
+# same weights), and the model's metadata says how it was trained.
 expect_success "train on the first training terrain" train --train-terrains 1 --out "$dir/m2t.safetensors"
-grep -q "motions of the first 1 training terrains" "$dir/out" && cmp -s "$dir/m1.safetensors" "$dir/m2t.safetensors" && ok ||
-  bad "train --train-terrains 1 on one training terrain: says so, and gives the weights of all ($(cat "$dir/out"))"
+grep -q "motions of the first 1 training terrains" "$dir/out" &&
+  "$lmp_python" - "$dir/m1.safetensors" "$dir/m2t.safetensors" <<'PY' && ok || bad "train --train-terrains 1 on one training terrain: says so, and gives the weights of all ($(cat "$dir/out"))"
+import json, struct, sys
+def read(path):
+    raw = open(path, "rb").read()
+    n = struct.unpack("<Q", raw[:8])[0]
+    return json.loads(raw[8:8 + n]), raw[8 + n:]
+(h1, w1), (h2, w2) = read(sys.argv[1]), read(sys.argv[2])
+assert w1 == w2 and "train_terrains" not in h1["__metadata__"] and h2["__metadata__"]["train_terrains"] == "1"
+assert {k: v for k, v in h1.items() if k != "__metadata__"} == {k: v for k, v in h2.items() if k != "__metadata__"}
+PY
 expect_error "train: more training terrains than the dataset has" "--train-terrains must be in [1, 1] (the dataset's training terrains), got 2" \
   train --train-terrains 2 --out "$dir/m3.safetensors"
 # Killed (-9) once its first epoch's checkpoint exists, the same command resumes there and
