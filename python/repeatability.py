@@ -150,19 +150,24 @@ def figures(repeats, recorded, predicted=None, durations=None, start_offsets=Non
     def ceiling(rows, j=k):
         return auc(r[rows, :j].mean(axis=1), rec[rows])
 
-    successes = r.sum(axis=1)
-    agreeing_pairs = (successes * (successes - 1) + (k - successes) * (k - successes - 1)) / 2
+    def pairs_agree(j):  # how often two of a motion's first j repeats end alike
+        if j < 2:
+            return None
+        s = r[:, :j].sum(axis=1)
+        return float(((s * (s - 1) + (j - s) * (j - s - 1)) / 2).sum() / (n * j * (j - 1) / 2))
+
     out = {"motions": int(n), "recorded_success": float(rec.mean()), "repeat_success": float(r.mean()),
            # Do the recorded outcome and the first j repeats differ? (Compare studies at equal j.)
            "outcome_changes_by_repeats": {str(j): float(np.mean(np.any(r[:, :j] != rec[:, None], axis=1)))
                                           for j in sorted(counts)},
            "repeat_agrees_with_recorded": float(np.mean(r == rec[:, None])),
-           "repeat_pairs_agree": float(agreeing_pairs.sum() / (n * k * (k - 1) / 2)) if k > 1 else None,
+           "repeat_pairs_agree_by_repeats": {str(j): pairs_agree(j) for j in sorted(counts) if j >= 2},
            # Ranking the recorded outcomes by each motion's repeat success rate: what knowing the
            # rate would give. Fewer repeats estimate the rates worse: how far it still climbs.
            "ceiling_auc_by_repeats": {str(j): ceiling(np.arange(n), j) for j in sorted(counts)},
            "ceiling_auc_ci95": bootstrap_interval(ceiling, n)}
     out["outcome_changes"] = out["outcome_changes_by_repeats"][str(k)]
+    out["repeat_pairs_agree"] = pairs_agree(k)
     out["ceiling_auc"] = out["ceiling_auc_by_repeats"][str(k)]
     if predicted is not None:
         p = np.asarray(predicted, float)
@@ -178,6 +183,7 @@ def figures(repeats, recorded, predicted=None, durations=None, start_offsets=Non
     if durations is not None:
         spreads = [np.std(d, ddof=1) for d in durations if len(d) >= 2]
         out["duration_spread_median_s"] = float(np.median(spreads)) if spreads else None
+        out["duration_spread_mean_s"] = float(np.mean(spreads)) if spreads else None
     if start_offsets is not None:
         out["start_offset_m"] = {"median": float(np.median(start_offsets)), "p90": float(np.percentile(start_offsets, 90))}
     return {key: (None if isinstance(v, float) and math.isnan(v) else v) for key, v in out.items()}
@@ -243,7 +249,8 @@ def print_summary(summary, repeats):
         print(f"  recorded failures the model predicted >= 0.9: {cf['motions']}, their repeats succeed "
               f"{number(cf['repeat_success'], '.1%')}; recorded successes it predicted < 0.5: {rs['motions']}, "
               f"their repeats succeed {number(rs['repeat_success'], '.1%')}")
-    print(f"  duration spread (median std of a motion's successful repeats): {number(a['duration_spread_median_s'], '.2f')} s")
+    print(f"  duration spread (std of a motion's successful repeats): median {number(a['duration_spread_median_s'], '.2f')} s, "
+          f"mean {number(a['duration_spread_mean_s'], '.2f')} s")
     model = "model_auc" in a
     print("family        motions  success  changes  ceiling AUC (95%)" + ("        model AUC (95%)" if model else ""))
     for kind, f in summary["families"].items():

@@ -36,12 +36,13 @@ def test_figures_of_three_motions_counted_by_hand():
     assert f["recorded_success"] == pytest.approx(1 / 3) and f["repeat_success"] == 0.5
     assert f["outcome_changes_by_repeats"] == {"1": pytest.approx(1 / 3), "2": pytest.approx(1 / 3)}
     assert f["repeat_agrees_with_recorded"] == pytest.approx(5 / 6) and f["repeat_pairs_agree"] == pytest.approx(2 / 3)
+    assert f["repeat_pairs_agree_by_repeats"] == {"2": pytest.approx(2 / 3)}
     # Ceiling from 2 repeats: rates 1, 0.5, 0 rank the one success first; from 1: 1, 1, 0 tie it with a failure.
     assert f["ceiling_auc"] == 1.0 and f["ceiling_auc_by_repeats"]["1"] == 0.75
     assert f["model_auc"] == 0.75 and f["model_brier_on_repeat_rate"] == pytest.approx(0.245 / 3)
     assert f["confident_failures"] == {"motions": 1, "repeat_success": 0.5}
     assert f["refused_successes"] == {"motions": 0, "repeat_success": None}
-    assert f["duration_spread_median_s"] == pytest.approx(np.sqrt(2)) and f["start_offset_m"]["median"] == pytest.approx(0.02)
+    assert f["duration_spread_median_s"] == f["duration_spread_mean_s"] == pytest.approx(np.sqrt(2)) and f["start_offset_m"]["median"] == pytest.approx(0.02)
     low, high = f["ceiling_auc_ci95"]
     assert 0 <= low <= high <= 1
     assert repeatability.json_safe({"a": [float("nan"), 1.0], "b": {"c": float("nan")}}) == {"a": [None, 1.0], "b": {"c": None}}
