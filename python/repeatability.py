@@ -1,11 +1,12 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Copyright (c) 2026 the lmp authors
 """How repeatable are a rover dataset's outcomes? Drives a sample of its motions again in MuJoCo,
-several times each from the recorded start moved by a little noise, and reports how often the
-outcome changes and what that allows a model to reach: a predictor that knew each motion's own
-success rate (estimated from the other repeats) ranks the outcomes with the "ceiling" AUC, next to
-the model's AUC on the same labels. Only the first motion of each recorded chain is sampled: it
-started, like every repeat, with the rover settled at rest.
+several times each: the rover is put down at the recorded start moved by a little noise, settles
+(which moves it too: where it came to rest is recorded) and drives to the same target. Reports
+how often the outcome changes and what that allows a model to reach: ranking the recorded
+outcomes by each motion's success rate over its repeats gives the "ceiling" AUC (an estimate,
+not a bound), next to the model's AUC on the same labels. Only the first motion of each recorded
+chain is sampled: it started, like every repeat, with the rover settled at rest.
 
 Resumable: each finished motion is one line of the RUNS file, and a rerun with the same options
 (or more --motions) drives only the motions not yet there. Needs the lmp module built with MuJoCo
