@@ -322,17 +322,17 @@ class Dataset {
   Dataset& operator=(const Dataset&) = delete;
 
   [[nodiscard]] std::string setup() const { return dataset_.manifest.setup; }
-  [[nodiscard]] std::size_t terrains() const { return dataset_.manifest.terrains.size(); }
+  [[nodiscard]] std::size_t terrain_count() const { return dataset_.manifest.terrains.size(); }
 
   // Terrain t as the collector generated it (the records' "terrain" column numbers them).
   [[nodiscard]] std::shared_ptr<lmp::Heightmap> terrain(std::size_t t) const {
-    if (t >= terrains()) throw py::index_error("terrain " + std::to_string(t) + " of " + std::to_string(terrains()));
+    if (t >= terrain_count()) throw py::index_error("terrain " + std::to_string(t) + " of " + std::to_string(terrain_count()));
     const auto& ref = dataset_.manifest.terrains[t];
     py::gil_scoped_release release;
     return std::make_shared<lmp::Heightmap>(ref.make());
   }
   [[nodiscard]] std::string terrain_kind(std::size_t t) const {
-    if (t >= terrains()) throw py::index_error("terrain " + std::to_string(t) + " of " + std::to_string(terrains()));
+    if (t >= terrain_count()) throw py::index_error("terrain " + std::to_string(t) + " of " + std::to_string(terrain_count()));
     return dataset_.manifest.terrains[t].kind();
   }
   [[nodiscard]] std::size_t size() const { return dataset_.motions.size(); }
@@ -502,7 +502,7 @@ PYBIND11_MODULE(lmp, m) {
       .def(py::init<const std::string&>(), py::arg("path"))
       .def_property_readonly("setup", &Dataset::setup)
       .def("__len__", &Dataset::size)
-      .def_property_readonly("terrain_count", &Dataset::terrains, "How many terrains the records were collected on.")
+      .def_property_readonly("terrain_count", &Dataset::terrain_count, "How many terrains the records were collected on.")
       .def("terrain", &Dataset::terrain, py::arg("index"), "Terrain index as the collector generated it (a Heightmap).")
       .def("terrain_kind", &Dataset::terrain_kind, py::arg("index"), "Terrain index's family name, or 'obstacles'.")
       .def("columns", &Dataset::columns, "The records as numpy arrays: pose, motion, success, regression, terrain, split, failure.")
