@@ -660,25 +660,28 @@ cmp -s "$dir/m1.safetensors" "$dir/m2.safetensors" && ok || bad "train: the same
 # A decay acts from the third epoch on (the first is always the best so far): here it is
 # accepted, changes nothing in two epochs and is recorded.
 expect_success "train with a learning-rate decay" train --lr-decay 0.5 --out "$dir/m2d.safetensors"
-"$lmp_python" - "$dir/m1.safetensors" "$dir/m2d.safetensors" <<'PY' && ok || bad "train: a decay after no plateau gives the same weights, and is recorded"
-import json, struct, sys
+# read(path): a safetensors file's header and its tensors' bytes, for the checks below.
+cat >"$dir/safetensors_read.py" <<'PY'
+import json, struct
 def read(path):
     raw = open(path, "rb").read()
     n = struct.unpack("<Q", raw[:8])[0]
-    return json.loads(raw[8:8 + n])["__metadata__"], raw[8 + n:]
-(m1, w1), (m2, w2) = read(sys.argv[1]), read(sys.argv[2])
+    return json.loads(raw[8:8 + n]), raw[8 + n:]
+PY
+"$lmp_python" - "$dir/m1.safetensors" "$dir/m2d.safetensors" <<PY && ok || bad "train: a decay after no plateau gives the same weights, and is recorded"
+import sys; sys.path.insert(0, "$dir")
+from safetensors_read import read
+(h1, w1), (h2, w2) = read(sys.argv[1]), read(sys.argv[2])
+m1, m2 = h1["__metadata__"], h2["__metadata__"]
 assert w1 == w2 and m1["learning_rate_decay"] == "1" and m2["learning_rate_decay"] == "0.5", (m1, m2)
 PY
 # ds1 has one training terrain: training on the first one is training on all of them (the
 # same weights), and the model's metadata says how it was trained.
 expect_success "train on the first training terrain" train --train-terrains 1 --out "$dir/m2t.safetensors"
 grep -q "motions of the first 1 training terrains" "$dir/out" &&
-  "$lmp_python" - "$dir/m1.safetensors" "$dir/m2t.safetensors" <<'PY' && ok || bad "train --train-terrains 1 on one training terrain: says so, and gives the weights of all ($(cat "$dir/out"))"
-import json, struct, sys
-def read(path):
-    raw = open(path, "rb").read()
-    n = struct.unpack("<Q", raw[:8])[0]
-    return json.loads(raw[8:8 + n]), raw[8 + n:]
+  "$lmp_python" - "$dir/m1.safetensors" "$dir/m2t.safetensors" <<PY && ok || bad "train --train-terrains 1 on one training terrain: says so, and gives the weights of all ($(cat "$dir/out"))"
+import sys; sys.path.insert(0, "$dir")
+from safetensors_read import read
 (h1, w1), (h2, w2) = read(sys.argv[1]), read(sys.argv[2])
 assert w1 == w2 and "train_terrains" not in h1["__metadata__"] and h2["__metadata__"]["train_terrains"] == "1"
 assert {k: v for k, v in h1.items() if k != "__metadata__"} == {k: v for k, v in h2.items() if k != "__metadata__"}
