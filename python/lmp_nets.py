@@ -1,10 +1,10 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Copyright (c) 2026 the lmp authors
-"""lmp's two local-motion networks as torch.nn modules, with the state_dict names lmp reads.
+"""lmp's local-motion networks as torch.nn modules, with the state_dict names lmp reads.
 
 Train in PyTorch, then bring the weights to lmp:
 
-    net = DiffDriveNet()            # or RoverNet()
+    net = DiffDriveNet()            # or RoverNet(), RoverNetWide(), RoverNetBigHead()
     ... train ...
     save_safetensors(net, "diffdrive.safetensors")
     # lmp predict --weights diffdrive.safetensors --patches P.npy --inputs U.npy --out Y.npy
@@ -38,13 +38,13 @@ class Head(nn.Module):
 
 
 class Trunk(nn.Module):
-    def __init__(self, filters, kernel, flat, dropout=None):
+    def __init__(self, filters, kernel, flat, dropout=None, features=64):
         super().__init__()
         channels = [1] + filters
         for i in range(4):
             setattr(self, f"conv{i + 1}", nn.Conv2d(channels[i], channels[i + 1], kernel))
         self.dropout = nn.Dropout(dropout) if dropout else nn.Identity()
-        self.fc = nn.Linear(flat, 64)
+        self.fc = nn.Linear(flat, features)
 
     def forward(self, patch):
         x = patch.unsqueeze(1)
@@ -54,12 +54,12 @@ class Trunk(nn.Module):
 
 
 class LocalMotionNet(nn.Module):
-    def __init__(self, architecture, patch_size, trunk):
+    def __init__(self, architecture, patch_size, trunk, hidden=(64, 32)):
         super().__init__()
         self.architecture = architecture
         self.patch_size = patch_size
         self.trunk = trunk
-        self.head = Head(64)
+        self.head = Head(trunk.fc.out_features, 2, *hidden)
         self.motion_scale = torch.ones(2)  # not a parameter: metadata of the weight file
 
     def forward(self, patch, motion):
@@ -74,6 +74,16 @@ def DiffDriveNet():
 def RoverNet():
     """The rover network: 100 x 100 patches at 2 cm, target (x forward, y left) in metres."""
     return LocalMotionNet("RoverNet", 100, Trunk([16, 16, 32, 32], 3, 512, dropout=0.2))
+
+
+def RoverNetWide():
+    """RoverNet with 16, 32, 64, 64 filters and 128 features (lmp train --architecture RoverNetWide)."""
+    return LocalMotionNet("RoverNetWide", 100, Trunk([16, 32, 64, 64], 3, 1024, dropout=0.2, features=128))
+
+
+def RoverNetBigHead():
+    """RoverNet with a head of 256 and 128 (lmp train --architecture RoverNetBigHead)."""
+    return LocalMotionNet("RoverNetBigHead", 100, Trunk([16, 16, 32, 32], 3, 512, dropout=0.2), hidden=(256, 128))
 
 
 def save_safetensors(net, path):

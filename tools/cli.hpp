@@ -59,7 +59,8 @@ class Command {
     for (const auto& o : options_) {
       std::string left = "  --" + o.name + (o.value_name.empty() ? "" : " " + o.value_name);
       left.resize(std::max<std::size_t>(left.size() + 2, 28), ' ');
-      out << left << o.help;
+      out << left;
+      for (const char ch : o.help) out << ch << (ch == '\n' ? std::string(28, ' ') : "");  // wrapped lines align
       if (o.required) out << " (required)";
       if (o.default_value) out << " (default: " << *o.default_value << ")";
       out << "\n";

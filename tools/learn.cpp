@@ -34,13 +34,28 @@ std::string fixed(double v, int digits = 4) {
   return b;
 }
 
-// f.template operator()<Setup>() for the dataset's setup. \throws (Command::fail) for another.
+// f.template operator()<Setup>() for the dataset's setup with the network `architecture` (""
+// for the setup's own). \throws (Command::fail) for another setup or a network it cannot have.
 template <class F>
-int with_setup_of(const Command& c, const data::Dataset& d, F&& f) {
+int with_setup_of(const Command& c, const data::Dataset& d, const std::string& architecture, F&& f) {
   const std::string& setup = d.manifest.setup;
-  if (setup == RoverSetup::name) return f.template operator()<RoverSetup>();
-  if (setup == RoverSe2Setup::name) return f.template operator()<RoverSe2Setup>();
-  if (setup == DiffDriveSetup::name) return f.template operator()<DiffDriveSetup>();
+  const auto with = [&]<class Setup, class... Alternatives>() {
+    if (architecture.empty() || architecture == Setup::Net::Arch::name) return f.template operator()<Setup>();
+    int result = -1;
+    [[maybe_unused]] const auto run_if_named = [&]<class Alternative>() {
+      return architecture == Alternative::Net::Arch::name && (result = f.template operator()<Alternative>(), true);
+    };
+    if ((run_if_named.template operator()<Alternatives>() || ...)) return result;
+    const std::string_view names[] = {Setup::Net::Arch::name, Alternatives::Net::Arch::name...};
+    std::string known(names[0]);
+    for (std::size_t k = 1; k < std::size(names); ++k) {
+      known += (k + 1 < std::size(names) ? ", " : " or ") + std::string(names[k]);
+    }
+    c.fail("a " + setup + " network is " + known + ", not '" + architecture + "'");
+  };
+  if (setup == RoverSetup::name) return with.template operator()<RoverSetup>();
+  if (setup == RoverSe2Setup::name) return with.template operator()<RoverSe2Setup, RoverSe2WideSetup, RoverSe2BigHeadSetup>();
+  if (setup == DiffDriveSetup::name) return with.template operator()<DiffDriveSetup>();
   c.fail(c.text("data") + " holds " + setup + " motions; this lmp trains and evaluates rover, rover-se2 and diffdrive");
 }
 
@@ -282,6 +297,9 @@ Command train_command() {
       .required("out", "MODEL.safetensors", "weights to write")
       .option("epochs", "N", "most epochs", "30")
       .option("batch", "B", "mini-batch size", "64")
+      .option("architecture", "NAME", "the network: the setup's (default); for rover-se2 also RoverNetWide (16, 32,\n"
+                                      "64, 64 filters, 128 features) or RoverNetBigHead (a head of 256, 128), which\n"
+                                      "lmp train and eval take, to measure what capacity buys")
       .option("lr", "LR", "Adam learning rate", "0.001")
       .option("patience", "P", "epochs without a better validation loss before stopping", "4")
       .option("lr-decay", "F", "multiplies the learning rate after each epoch without a better validation loss", "1")
@@ -295,7 +313,8 @@ Command train_command() {
 int run_train(const Command& c) {
   const data::Dataset d = data::read_dataset(c.text("data"));
   check_setup(c, d);
-  return with_setup_of(c, d, [&]<class Setup>() { return train_with<Setup>(c, d); });
+  const std::string architecture = c.is_set("architecture") ? c.text("architecture") : "";
+  return with_setup_of(c, d, architecture, [&]<class Setup>() { return train_with<Setup>(c, d); });
 }
 
 Command eval_command() {
@@ -315,7 +334,8 @@ Command eval_command() {
 int run_eval(const Command& c) {
   const data::Dataset d = data::read_dataset(c.text("data"));
   const nn::Safetensors weights = nn::read_safetensors(c.text("weights"));
-  return with_setup_of(c, d, [&]<class Setup>() { return eval_with<Setup>(c, d, weights); });
+  return with_setup_of(c, d, nn::architecture_of(weights),
+                       [&]<class Setup>() { return eval_with<Setup>(c, d, weights); });
 }
 
 }  // namespace lmp::cli

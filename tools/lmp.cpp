@@ -164,8 +164,12 @@ int run_predict(const Command& c) {
   const std::string architecture = lmp::nn::architecture_of(weights);
   if (architecture == lmp::nn::DiffDriveNetArch::name) return run_predict_with<lmp::nn::DiffDriveNet<float>>(c, weights);
   if (architecture == lmp::nn::RoverNetArch::name) return run_predict_with<lmp::nn::RoverNet<float>>(c, weights);
+  if (architecture == lmp::nn::RoverNetWideArch::name) return run_predict_with<lmp::nn::RoverNetWide<float>>(c, weights);
+  if (architecture == lmp::nn::RoverNetBigHeadArch::name) {
+    return run_predict_with<lmp::nn::RoverNetBigHead<float>>(c, weights);
+  }
   throw lmp::Error(c.text("weights") + ": unknown architecture '" + architecture +
-                   "' in the metadata; expected DiffDriveNet or RoverNet");
+                   "' in the metadata; expected DiffDriveNet, RoverNet, RoverNetWide or RoverNetBigHead");
 }
 
 struct Entry {

@@ -204,4 +204,5 @@ void check_network(std::uint64_t seed, float input_scale) {
 TEST_CASE("bf16 network: features close to float, the vector trunk equal to the scalar one") {
   SUBCASE("RoverNet") { check_network<lmp::nn::RoverNet<float>>(7, 0.2f); }
   SUBCASE("DiffDriveNet") { check_network<lmp::nn::DiffDriveNet<float>>(8, 0.1f); }
+  SUBCASE("RoverNetWide") { check_network<lmp::nn::RoverNetWide<float>>(9, 0.2f); }  // 32 and 64 channels
 }

@@ -62,8 +62,26 @@ TEST_CASE_TEMPLATE("local-motion nets: sizes and tensor names as published", Net
   }
 }
 
+TEST_CASE("rover network variants: their shapes, counted by hand") {
+  std::vector<std::string> names;
+  const auto wide = nn::RoverNetWide<float>::tensors_with_names(names);
+  CHECK(wide[6].shape == std::vector<std::size_t>{64, 64, 3, 3});  // conv4
+  CHECK(wide[8].shape == std::vector<std::size_t>{128, 1024});     // fc: 4 x 4 x 64 in
+  CHECK(wide[10].shape == std::vector<std::size_t>{64, 130});      // head.fc1: 128 features + target
+  // conv 160 + 4,640 + 18,496 + 36,928, fc 131,200, head 8,384 + 2,080 + 66 + 33
+  CHECK(nn::RoverNetWide<float>::parameter_count == 201987);
+  names.clear();
+  const auto big_head = nn::RoverNetBigHead<float>::tensors_with_names(names);
+  CHECK(big_head[10].shape == std::vector<std::size_t>{256, 66});
+  CHECK(big_head[12].shape == std::vector<std::size_t>{128, 256});
+  // RoverNet's trunk (49,200), head 17,152 + 32,896 + 258 + 129
+  CHECK(nn::RoverNetBigHead<float>::trunk_parameters == nn::RoverNet<float>::trunk_parameters);
+  CHECK(nn::RoverNetBigHead<float>::parameter_count == 99635);
+}
+
 TEST_CASE_TEMPLATE("local-motion nets: evaluate = head(features), batched head = single head, "
-                   "inference = training forward", Net, nn::DiffDriveNet<float>, nn::RoverNet<float>) {
+                   "inference = training forward", Net, nn::DiffDriveNet<float>, nn::RoverNet<float>,
+                   nn::RoverNetWide<float>, nn::RoverNetBigHead<float>) {
   Net net;
   randomise(net, 1);
   typename Net::Workspace ws;
@@ -93,7 +111,8 @@ TEST_CASE_TEMPLATE("local-motion nets: evaluate = head(features), batched head =
 }
 
 TEST_CASE_TEMPLATE("local-motion nets: gradients match central finite differences (double)", Net,
-                   nn::DiffDriveNet<double>, nn::RoverNet<double>) {
+                   nn::DiffDriveNet<double>, nn::RoverNet<double>, nn::RoverNetWide<double>,
+                   nn::RoverNetBigHead<double>) {
   Net net;
   randomise(net, 4);
   typename Net::Workspace ws;

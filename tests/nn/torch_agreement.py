@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Copyright (c) 2026 the lmp authors
-"""lmp predict against PyTorch on random weights and inputs, for both networks and several
+"""lmp predict against PyTorch on random weights and inputs, for every network and several
 batch sizes. usage: torch_agreement.py path/to/lmp"""
 import os
 import subprocess
@@ -20,7 +20,9 @@ torch.manual_seed(0)
 rng = np.random.default_rng(0)
 worst, failures = 0.0, 0
 with tempfile.TemporaryDirectory() as tmp:
-    for make, gain in ((lmp_nets.DiffDriveNet, 2.0), (lmp_nets.RoverNet, 2.0)):
+    networks = ((lmp_nets.DiffDriveNet, 2.0), (lmp_nets.RoverNet, 2.0), (lmp_nets.RoverNetWide, 2.0),
+                (lmp_nets.RoverNetBigHead, 2.0))
+    for make, gain in networks:
         net = make()
         # Larger random weights than PyTorch's default initialisation spread the outputs,
         # so that probabilities are neither all 0.5 nor saturated.
@@ -88,7 +90,7 @@ with tempfile.TemporaryDirectory() as tmp:
             and not os.path.exists(out)
         failures += not ok
         print(f"predict with {what}: {'ok' if ok else 'FAILED'} ({run.returncode}: {run.stderr.strip()})")
-    checks = 6 + len(cases)
+    checks = 3 * len(networks) + len(cases)
 print(f"worst error {worst:.2e}, tolerance {TOLERANCE:.0e}")
 print(f"{checks - failures} passed, {failures} failed")
 sys.exit(1 if failures else 0)

@@ -589,6 +589,14 @@ expect_error "collect: zero motions" "--motions must be in" "$lmp" collect --set
 expect_error "collect: two terrains" "at least 3 terrains" "$lmp" collect --setup diffdrive --terrains 2 --motions 10 --out "$dir/ds4"
 expect_error "collect: bad shard" "--shard needs i/n" collect --shard 2/2 --out "$dir/ds4"
 expect_error "collect: malformed shard" "--shard needs i/n" collect --shard x --out "$dir/ds4"
+# read(path): a safetensors file's header and its tensors' bytes, for the checks below.
+cat >"$dir/safetensors_read.py" <<'PY'
+import json, struct
+def read(path):
+    raw = open(path, "rb").read()
+    n = struct.unpack("<Q", raw[:8])[0]
+    return json.loads(raw[8:8 + n]), raw[8 + n:]
+PY
 rover() { "$lmp" collect --setup rover --terrains 3 --motions 8 --chunk 4 --seed 2 "$@"; }
 if rover --out "$dir/rv1" >"$dir/out" 2>"$dir/err"; then
   ok
@@ -618,6 +626,22 @@ assert (gap[~ok] > 0.0499).all(), gap[~ok]  # a failed motion ended short of its
 PY
   expect_success "train rover-se2" "$lmp" train --data "$dir/se2-data" --setup rover-se2 --epochs 1 --out "$dir/se2.safetensors"
   expect_success "eval rover-se2" "$lmp" eval --weights "$dir/se2.safetensors" --data "$dir/se2-data" --out "$dir/se2-eval.json"
+  # The wider network: trained on request, named in the weights, and lmp eval reads it from them.
+  expect_success "train rover-se2 RoverNetWide" "$lmp" train --data "$dir/se2-data" --architecture RoverNetWide --epochs 1 \
+    --out "$dir/se2-wide.safetensors"
+  grep -q "^training RoverNetWide (201987 parameters)" "$dir/out" && ok || bad "train --architecture RoverNetWide says so ($(cat "$dir/out"))"
+  expect_success "eval rover-se2 RoverNetWide" "$lmp" eval --weights "$dir/se2-wide.safetensors" --data "$dir/se2-data" \
+    --out "$dir/se2-wide-eval.json"
+  "$lmp_python" - "$dir/se2-wide.safetensors" "$dir/se2-wide-eval.json" <<PY && ok || bad "RoverNetWide: its weights say so, and lmp eval evaluates them"
+import json, sys; sys.path.insert(0, "$dir")
+from safetensors_read import read
+header, _ = read(sys.argv[1])
+assert header["__metadata__"]["architecture"] == "RoverNetWide" and header["trunk.conv4.weight"]["shape"] == [64, 64, 3, 3] and header["trunk.fc.weight"]["shape"] == [128, 1024], header
+r = json.load(open(sys.argv[2]))
+assert r["weights"].endswith("se2-wide.safetensors") and 0 <= r["auc"] <= 1, r
+PY
+  expect_error "train rover-se2: an unknown network" "a rover-se2 network is RoverNet, RoverNetWide or RoverNetBigHead, not 'RoverNetHuge'" \
+    "$lmp" train --data "$dir/se2-data" --architecture RoverNetHuge --out "$dir/se2-huge.safetensors"
   # The baseline's fit on a small dataset (the figures part fits the bundled one): a model that
   # lmp experiment reads back.
   expect_success "baseline fits a rover-se2 dataset" "$lmp" baseline --data "$dir/se2-data" --out "$dir/se2-geo.json"
@@ -660,14 +684,6 @@ cmp -s "$dir/m1.safetensors" "$dir/m2.safetensors" && ok || bad "train: the same
 # A decay acts from the third epoch on (the first is always the best so far): here it is
 # accepted, changes nothing in two epochs and is recorded.
 expect_success "train with a learning-rate decay" train --lr-decay 0.5 --out "$dir/m2d.safetensors"
-# read(path): a safetensors file's header and its tensors' bytes, for the checks below.
-cat >"$dir/safetensors_read.py" <<'PY'
-import json, struct
-def read(path):
-    raw = open(path, "rb").read()
-    n = struct.unpack("<Q", raw[:8])[0]
-    return json.loads(raw[8:8 + n]), raw[8 + n:]
-PY
 "$lmp_python" - "$dir/m1.safetensors" "$dir/m2d.safetensors" <<PY && ok || bad "train: a decay after no plateau gives the same weights, and is recorded"
 import sys; sys.path.insert(0, "$dir")
 from safetensors_read import read
@@ -686,6 +702,8 @@ from safetensors_read import read
 assert w1 == w2 and "train_terrains" not in h1["__metadata__"] and h2["__metadata__"]["train_terrains"] == "1"
 assert {k: v for k, v in h1.items() if k != "__metadata__"} == {k: v for k, v in h2.items() if k != "__metadata__"}
 PY
+expect_error "train: a network of another setup" "a diffdrive network is DiffDriveNet, not 'RoverNetWide'" \
+  train --architecture RoverNetWide --out "$dir/m3.safetensors"
 expect_error "train: more training terrains than the dataset has" "--train-terrains must be in [1, 1] (the dataset's training terrains), got 2" \
   train --train-terrains 2 --out "$dir/m3.safetensors"
 # Killed (-9) once its first epoch's checkpoint exists, the same command resumes there and

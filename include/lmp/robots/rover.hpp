@@ -68,6 +68,25 @@ struct RoverSe2Setup : RoverSetup {
 
 static_assert(RobotSetup<RoverSe2Setup>);
 
+/// RoverSe2Setup with the wider nn::RoverNetWide, to measure what capacity buys (`lmp train
+/// --architecture RoverNetWide` on rover-se2 data; `lmp eval` reads the architecture from the
+/// weights). Its data, patches and motions are RoverSe2Setup's.
+struct RoverSe2WideSetup : RoverSe2Setup {
+  using Net = nn::RoverNetWide<float>;
+  using Model = CnnModel<Net, PoseTargets>;
+  static_assert(std::is_same_v<Net::Motion, RoverSetup::Net::Motion>, "the motions stay RoverSetup's");
+};
+
+static_assert(RobotSetup<RoverSe2WideSetup>);
+
+/// RoverSe2Setup with nn::RoverNetBigHead (`lmp train --architecture RoverNetBigHead`).
+struct RoverSe2BigHeadSetup : RoverSe2Setup {
+  using Net = nn::RoverNetBigHead<float>;
+  using Model = CnnModel<Net, PoseTargets>;
+};
+
+static_assert(RobotSetup<RoverSe2BigHeadSetup>);
+
 /// Where rover plans may go: the map less RoverSetup::map_margin on every side.
 inline Box<double, 2> rover_planning_box(const Heightmap& map) {
   const Eigen::Vector2d margin = Eigen::Vector2d::Constant(RoverSetup::map_margin);
