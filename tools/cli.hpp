@@ -48,6 +48,9 @@ class Command {
   [[nodiscard]] const std::string& name() const { return name_; }
   [[nodiscard]] const std::string& summary() const { return summary_; }
 
+  /// Where option descriptions start in help().
+  static constexpr std::size_t help_column = 28;
+
   [[nodiscard]] std::string help() const {
     std::ostringstream out;
     out << "usage: lmp " << name_;
@@ -58,14 +61,14 @@ class Command {
     out << "\n\n" << summary_ << "\n\noptions:\n";
     for (const auto& o : options_) {
       std::string left = "  --" + o.name + (o.value_name.empty() ? "" : " " + o.value_name);
-      left.resize(std::max<std::size_t>(left.size() + 2, 28), ' ');
+      left.resize(std::max(left.size() + 2, help_column), ' ');
       out << left;
-      for (const char ch : o.help) out << ch << (ch == '\n' ? std::string(28, ' ') : "");  // wrapped lines align
+      for (const char ch : o.help) out << ch << (ch == '\n' ? std::string(left.size(), ' ') : "");  // wrapped lines align
       if (o.required) out << " (required)";
       if (o.default_value) out << " (default: " << *o.default_value << ")";
       out << "\n";
     }
-    out << "  --help                    show this help\n";
+    out << std::string("  --help").append(help_column - 8, ' ') << "show this help\n";
     return out.str();
   }
 

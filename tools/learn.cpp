@@ -10,6 +10,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <lmp/data/training_set.hpp>
@@ -34,24 +35,24 @@ std::string fixed(double v, int digits = 4) {
   return b;
 }
 
-// f.template operator()<Setup>() for the dataset's setup with the network `architecture` (""
-// for the setup's own). \throws (Command::fail) for another setup or a network it cannot have.
+// f.template operator()<Setup>() for the dataset's setup with the network named `network`: one of
+// the setup's networks (the first, its own, when none is named). A name the setup lacks fails the
+// command with `asked_by` (lmp train's option), or, with none, goes to the setup's own network,
+// whose loading then names the weight file's mismatch (lmp eval). \throws (Command::fail) for
+// another setup.
 template <class F>
-int with_setup_of(const Command& c, const data::Dataset& d, const std::string& architecture, F&& f) {
+int with_setup_of(const Command& c, const data::Dataset& d, const std::optional<std::string>& network,
+                  const char* asked_by, F&& f) {
   const std::string& setup = d.manifest.setup;
-  const auto with = [&]<class Setup, class... Alternatives>() {
-    if (architecture.empty() || architecture == Setup::Net::Arch::name) return f.template operator()<Setup>();
-    int result = -1;
-    [[maybe_unused]] const auto run_if_named = [&]<class Alternative>() {
-      return architecture == Alternative::Net::Arch::name && (result = f.template operator()<Alternative>(), true);
-    };
-    if ((run_if_named.template operator()<Alternatives>() || ...)) return result;
-    const std::string_view names[] = {Setup::Net::Arch::name, Alternatives::Net::Arch::name...};
+  const auto with = [&]<class Own, class... Wider>() {
+    int result = 0;
+    const bool ran = ((network == Wider::Net::Arch::name && (result = f.template operator()<Wider>(), true)) || ...);
+    if (ran) return result;
+    if (!network || *network == Own::Net::Arch::name || !asked_by) return f.template operator()<Own>();
+    const std::string_view names[] = {Own::Net::Arch::name, Wider::Net::Arch::name...};
     std::string known(names[0]);
-    for (std::size_t k = 1; k < std::size(names); ++k) {
-      known += (k + 1 < std::size(names) ? ", " : " or ") + std::string(names[k]);
-    }
-    c.fail("a " + setup + " network is " + known + ", not '" + architecture + "'");
+    for (std::size_t k = 1; k < std::size(names); ++k) known += (k + 1 < std::size(names) ? ", " : " or ") + std::string(names[k]);
+    c.fail(std::string(asked_by) + " must be " + known + " for " + setup + " data, got '" + *network + "'");
   };
   if (setup == RoverSetup::name) return with.template operator()<RoverSetup>();
   if (setup == RoverSe2Setup::name) return with.template operator()<RoverSe2Setup, RoverSe2WideSetup, RoverSe2BigHeadSetup>();
@@ -297,9 +298,9 @@ Command train_command() {
       .required("out", "MODEL.safetensors", "weights to write")
       .option("epochs", "N", "most epochs", "30")
       .option("batch", "B", "mini-batch size", "64")
-      .option("architecture", "NAME", "the network: the setup's (default); for rover-se2 also RoverNetWide (16, 32,\n"
-                                      "64, 64 filters, 128 features) or RoverNetBigHead (a head of 256, 128), which\n"
-                                      "lmp train and eval take, to measure what capacity buys")
+      .option("architecture", "NAME", "the network (default: the setup's); rover-se2 data also trains RoverNetWide\n"
+                                      "(16, 32, 64, 64 filters, 128 features) or RoverNetBigHead (a head of 256, 128),\n"
+                                      "which lmp eval and lmp predict take, the planning commands not")
       .option("lr", "LR", "Adam learning rate", "0.001")
       .option("patience", "P", "epochs without a better validation loss before stopping", "4")
       .option("lr-decay", "F", "multiplies the learning rate after each epoch without a better validation loss", "1")
@@ -313,8 +314,8 @@ Command train_command() {
 int run_train(const Command& c) {
   const data::Dataset d = data::read_dataset(c.text("data"));
   check_setup(c, d);
-  const std::string architecture = c.is_set("architecture") ? c.text("architecture") : "";
-  return with_setup_of(c, d, architecture, [&]<class Setup>() { return train_with<Setup>(c, d); });
+  const auto network = c.is_set("architecture") ? std::optional(c.text("architecture")) : std::nullopt;
+  return with_setup_of(c, d, network, "--architecture", [&]<class Setup>() { return train_with<Setup>(c, d); });
 }
 
 Command eval_command() {
@@ -334,7 +335,7 @@ Command eval_command() {
 int run_eval(const Command& c) {
   const data::Dataset d = data::read_dataset(c.text("data"));
   const nn::Safetensors weights = nn::read_safetensors(c.text("weights"));
-  return with_setup_of(c, d, nn::architecture_of(weights),
+  return with_setup_of(c, d, nn::architecture_of(weights), nullptr,
                        [&]<class Setup>() { return eval_with<Setup>(c, d, weights); });
 }
 

@@ -113,7 +113,8 @@ int run_picture(const Command& c) {
 Command predict_command() {
   Command c("predict", "Runs a local-motion network on patches and motion inputs: for each row, the\n"
                        "success probability and the regression output (duration or distance).\n"
-                       "The architecture (DiffDriveNet or RoverNet) comes from the weight file.");
+                       "The architecture (DiffDriveNet, RoverNet, RoverNetWide or RoverNetBigHead) comes\n"
+                       "from the weight file.");
   c.required("weights", "W.safetensors", "network weights")
       .required("patches", "P.npy", "float32 [N, S, S] robot-centred patches (S = 80 or 100)")
       .required("inputs", "U.npy", "float32 [N, 2] motions: (v m/s, omega rad/s) or target (x, y) m; the weights' motion_scale applies")

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <lmp/nn/architectures.hpp>
@@ -61,6 +62,24 @@ TEST_CASE_TEMPLATE("local-motion nets: sizes and tensor names as published", Net
     CHECK(specs[8].shape == std::vector<std::size_t>{64, 512});
   }
 }
+
+// The shipped models' network, written out: the variants' template must leave it as it was.
+namespace rover_net_as_published {
+using namespace nn;
+using C1 = Conv2d<Shape<1, 100, 100>, 16, 3>;
+using P1 = MaxPool2d<Shape<16, 98, 98>, 2, 2>;
+using C2 = Conv2d<Shape<16, 49, 49>, 16, 3>;
+using P2 = MaxPool2d<Shape<16, 47, 47>, 2, 2>;
+using C3 = Conv2d<Shape<16, 23, 23>, 32, 3>;
+using P3 = MaxPool2d<Shape<32, 21, 21>, 2, 2>;
+using C4 = Conv2d<Shape<32, 10, 10>, 32, 3>;
+using P4 = MaxPool2d<Shape<32, 8, 8>, 2, 2>;
+using Trunk = Sequential<C1, P1, Relu<Shape<16, 49, 49>>, C2, P2, Relu<Shape<16, 23, 23>>, C3, P3, Relu<Shape<32, 10, 10>>,
+                         C4, P4, Relu<Shape<32, 4, 4>>, Flatten<Shape<32, 4, 4>>, Dropout<Shape<512>, 20>, Linear<512, 64>,
+                         Relu<Shape<64>>>;
+static_assert(std::is_same_v<RoverNetArch::Trunk, Trunk>);
+static_assert(RoverNetArch::hidden1 == 64 && RoverNetArch::hidden2 == 32 && RoverNetArch::head_dropout_percent == 20);
+}  // namespace rover_net_as_published
 
 TEST_CASE("rover network variants: their shapes, counted by hand") {
   std::vector<std::string> names;
@@ -147,7 +166,7 @@ TEST_CASE_TEMPLATE("local-motion nets: gradients match central finite difference
 }
 
 TEST_CASE_TEMPLATE("local-motion nets: saved and reloaded weights predict identically", Net, nn::DiffDriveNet<float>,
-                   nn::RoverNet<float>) {
+                   nn::RoverNet<float>, nn::RoverNetWide<float>, nn::RoverNetBigHead<float>) {
   lmp::test::TempDir dir;
   Net net;
   randomise(net, 8);

@@ -14,6 +14,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "python")
 import lmp_nets  # noqa: E402
 
 TOLERANCE = 1e-5  # max abs error on probabilities and regression outputs
+BATCHES = (1, 7, 64)
 
 lmp = sys.argv[1]
 torch.manual_seed(0)
@@ -33,7 +34,7 @@ with tempfile.TemporaryDirectory() as tmp:
             net.motion_scale = torch.tensor([12.5, 1.0])
         weights = os.path.join(tmp, net.architecture + ".safetensors")
         lmp_nets.save_safetensors(net, weights)
-        for n in (1, 7, 64):
+        for n in BATCHES:
             s = net.patch_size
             patches = rng.random((n, s, s), dtype=np.float32)
             motions = rng.uniform(-0.5, 0.5, (n, 2)).astype(np.float32)
@@ -90,7 +91,7 @@ with tempfile.TemporaryDirectory() as tmp:
             and not os.path.exists(out)
         failures += not ok
         print(f"predict with {what}: {'ok' if ok else 'FAILED'} ({run.returncode}: {run.stderr.strip()})")
-    checks = 3 * len(networks) + len(cases)
+    checks = len(BATCHES) * len(networks) + len(cases)
 print(f"worst error {worst:.2e}, tolerance {TOLERANCE:.0e}")
 print(f"{checks - failures} passed, {failures} failed")
 sys.exit(1 if failures else 0)

@@ -626,21 +626,31 @@ assert (gap[~ok] > 0.0499).all(), gap[~ok]  # a failed motion ended short of its
 PY
   expect_success "train rover-se2" "$lmp" train --data "$dir/se2-data" --setup rover-se2 --epochs 1 --out "$dir/se2.safetensors"
   expect_success "eval rover-se2" "$lmp" eval --weights "$dir/se2.safetensors" --data "$dir/se2-data" --out "$dir/se2-eval.json"
-  # The wider network: trained on request, named in the weights, and lmp eval reads it from them.
-  expect_success "train rover-se2 RoverNetWide" "$lmp" train --data "$dir/se2-data" --architecture RoverNetWide --epochs 1 \
-    --out "$dir/se2-wide.safetensors"
-  grep -q "^training RoverNetWide (201987 parameters)" "$dir/out" && ok || bad "train --architecture RoverNetWide says so ($(cat "$dir/out"))"
-  expect_success "eval rover-se2 RoverNetWide" "$lmp" eval --weights "$dir/se2-wide.safetensors" --data "$dir/se2-data" \
-    --out "$dir/se2-wide-eval.json"
-  "$lmp_python" - "$dir/se2-wide.safetensors" "$dir/se2-wide-eval.json" <<PY && ok || bad "RoverNetWide: its weights say so, and lmp eval evaluates them"
+  # The wider networks: trained on request, named in the weights, and lmp eval reads them from there.
+  for wider in "RoverNetWide 201987 trunk.conv4.weight 64,64,3,3" "RoverNetBigHead 99635 head.fc2.weight 128,256"; do
+    read -r name count tensor shape <<<"$wider"
+    expect_success "train rover-se2 $name" "$lmp" train --data "$dir/se2-data" --architecture "$name" --epochs 1 \
+      --out "$dir/se2-$name.safetensors"
+    grep -q "^training $name ($count parameters)" "$dir/out" && ok || bad "train --architecture $name says so ($(cat "$dir/out"))"
+    expect_success "eval rover-se2 $name" "$lmp" eval --weights "$dir/se2-$name.safetensors" --data "$dir/se2-data" \
+      --out "$dir/se2-$name-eval.json"
+    "$lmp_python" - "$dir/se2-$name.safetensors" "$dir/se2-$name-eval.json" "$name" "$tensor" "$shape" <<PY && ok ||
 import json, sys; sys.path.insert(0, "$dir")
 from safetensors_read import read
 header, _ = read(sys.argv[1])
-assert header["__metadata__"]["architecture"] == "RoverNetWide" and header["trunk.conv4.weight"]["shape"] == [64, 64, 3, 3] and header["trunk.fc.weight"]["shape"] == [128, 1024], header
+name, tensor, shape = sys.argv[3], sys.argv[4], [int(v) for v in sys.argv[5].split(",")]
+assert header["__metadata__"]["architecture"] == name and header[tensor]["shape"] == shape, header
 r = json.load(open(sys.argv[2]))
-assert r["weights"].endswith("se2-wide.safetensors") and 0 <= r["auc"] <= 1, r
+assert r["weights"].endswith(f"se2-{name}.safetensors") and 0 <= r["auc"] <= 1, r
 PY
-  expect_error "train rover-se2: an unknown network" "a rover-se2 network is RoverNet, RoverNetWide or RoverNetBigHead, not 'RoverNetHuge'" \
+      bad "$name: its weights say so, and lmp eval evaluates them"
+  done
+  # The planners take the setup's own network only, and say so.
+  "$lmp" terrain --family steps --seed 2 --size 4 --cells 200 --max-height 0.3 --out "$dir/se2-map.png" >/dev/null
+  expect_error "plan rover-se2 with RoverNetWide" "architecture 'RoverNetWide' in the metadata, expected 'RoverNet'" \
+    "$lmp" plan --setup rover-se2 --weights "$dir/se2-RoverNetWide.safetensors" --map "$dir/se2-map.png" \
+    --resolution 0.02 --start 0.8,0.8,0 --goal 2,2 --out "$dir/never.json"
+  expect_error "train rover-se2: an unknown network" "--architecture must be RoverNet, RoverNetWide or RoverNetBigHead for rover-se2 data, got 'RoverNetHuge'" \
     "$lmp" train --data "$dir/se2-data" --architecture RoverNetHuge --out "$dir/se2-huge.safetensors"
   # The baseline's fit on a small dataset (the figures part fits the bundled one): a model that
   # lmp experiment reads back.
@@ -702,7 +712,7 @@ from safetensors_read import read
 assert w1 == w2 and "train_terrains" not in h1["__metadata__"] and h2["__metadata__"]["train_terrains"] == "1"
 assert {k: v for k, v in h1.items() if k != "__metadata__"} == {k: v for k, v in h2.items() if k != "__metadata__"}
 PY
-expect_error "train: a network of another setup" "a diffdrive network is DiffDriveNet, not 'RoverNetWide'" \
+expect_error "train: a network of another setup" "--architecture must be DiffDriveNet for diffdrive data, got 'RoverNetWide'" \
   train --architecture RoverNetWide --out "$dir/m3.safetensors"
 expect_error "train: more training terrains than the dataset has" "--train-terrains must be in [1, 1] (the dataset's training terrains), got 2" \
   train --train-terrains 2 --out "$dir/m3.safetensors"

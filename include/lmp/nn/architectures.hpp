@@ -51,9 +51,9 @@ struct DiffDriveNetArch {
 };
 
 namespace detail {
-/// The rover's network with C1..C4 filters, F features and a head of H1, H2, after the paper's Fig. 5: 100 x 100
-/// patch (2 cm, centre height subtracted) -> 4 x [conv 3x3 -> ReLU -> max-pool 2x2] with C1..C4
-/// filters (100 -> 98 -> 49 -> 47 -> 23 -> 21 -> 10 -> 8 -> 4) -> flatten 16 C4 -> dropout 0.2 ->
+/// The rover's networks, after the paper's Fig. 5, with C1..C4 filters, F features and a head of
+/// H1, H2: 100 x 100 patch (2 cm, centre height subtracted) -> 4 x [conv 3x3 -> ReLU -> max-pool
+/// 2x2] (100 -> 98 -> 49 -> 47 -> 23 -> 21 -> 10 -> 8 -> 4) -> flatten 16 C4 -> dropout 0.2 ->
 /// fc F -> ReLU = features; head concat(features, target (x forward, y left) in metres) -> H1 ->
 /// ReLU -> dropout 0.2 -> H2 -> ReLU -> success 2, regression 1 (duration).
 ///
@@ -91,7 +91,7 @@ struct RoverNetArch : detail::RoverArchitecture<16, 16, 32, 32, 64> {
 };
 
 /// A wider rover network, beyond the paper, to measure what capacity buys: 16, 32, 64, 64
-/// filters and 128 features (2.4 times RoverNet's multiply-adds, nearly all in conv2 and conv3),
+/// filters and 128 features (2.4 times RoverNet's multiply-adds, most of them in conv2 and conv3),
 /// RoverNet's head.
 struct RoverNetWideArch : detail::RoverArchitecture<16, 32, 64, 64, 128> {
   static constexpr std::string_view name = "RoverNetWide";

@@ -70,11 +70,11 @@ static_assert(RobotSetup<RoverSe2Setup>);
 
 /// RoverSe2Setup with the wider nn::RoverNetWide, to measure what capacity buys (`lmp train
 /// --architecture RoverNetWide` on rover-se2 data; `lmp eval` reads the architecture from the
-/// weights). Its data, patches and motions are RoverSe2Setup's.
+/// weights). Its data, patches and motions are RoverSe2Setup's (RobotSetup checks that the
+/// inherited motion functions give this network's motions).
 struct RoverSe2WideSetup : RoverSe2Setup {
   using Net = nn::RoverNetWide<float>;
   using Model = CnnModel<Net, PoseTargets>;
-  static_assert(std::is_same_v<Net::Motion, RoverSetup::Net::Motion>, "the motions stay RoverSetup's");
 };
 
 static_assert(RobotSetup<RoverSe2WideSetup>);
