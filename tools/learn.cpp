@@ -51,7 +51,9 @@ int with_setup_of(const Command& c, const data::Dataset& d, const std::optional<
     if (!network || *network == Own::Net::Arch::name || !asked_by) return f.template operator()<Own>();
     const std::string_view names[] = {Own::Net::Arch::name, Wider::Net::Arch::name...};
     std::string known(names[0]);
-    for (std::size_t k = 1; k < std::size(names); ++k) known += (k + 1 < std::size(names) ? ", " : " or ") + std::string(names[k]);
+    for (std::size_t k = 1; k < std::size(names); ++k) {
+      known += (k + 1 < std::size(names) ? ", " : " or ") + std::string(names[k]);
+    }
     c.fail(std::string(asked_by) + " must be " + known + " for " + setup + " data, got '" + *network + "'");
   };
   if (setup == RoverSetup::name) return with.template operator()<RoverSetup>();
