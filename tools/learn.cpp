@@ -156,10 +156,23 @@ int train_with(const Command& c, const data::Dataset& d) {
   return 0;
 }
 
+// The networks of `files` (one, or an ensemble), loaded.
+template <class Net>
+std::vector<std::unique_ptr<Net>> load_networks(const std::vector<std::string>& files, const std::vector<nn::Safetensors>& weights) {
+  std::vector<std::unique_ptr<Net>> nets;
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    nets.push_back(std::make_unique<Net>());
+    nn::load_weights(*nets.back(), weights[k], files[k]);
+  }
+  return nets;
+}
+
 template <class Setup>
-int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& weights) {
-  auto net = std::make_unique<typename Setup::Net>();
-  nn::load_weights(*net, weights, c.text("weights"));
+int eval_with(const Command& c, const data::Dataset& d, const std::vector<std::string>& files,
+              const std::vector<nn::Safetensors>& weights) {
+  using Net = typename Setup::Net;
+  const auto nets = load_networks<Net>(files, weights);
+  const double members = double(nets.size());
   const data::TrainingSet<Setup> set(d);
   const std::string split_name = c.text("split");
   const auto found = std::find(data::split_names.begin(), data::split_names.end(), split_name);
@@ -170,38 +183,53 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
   if (!(tau > 0 && tau < 1)) c.fail("--tau must lie in (0, 1), got " + c.text("tau"));
   const std::string precision = c.text("precision");
   if (precision != "fp32" && precision != "bf16") c.fail("--precision must be fp32 or bf16, got '" + precision + "'");
-  using Reduced = nn::Bf16Net<typename Setup::Net>;
-  const auto reduced = precision == "bf16" ? std::make_unique<Reduced>(*net) : nullptr;
-  if (reduced && !Reduced::accelerated()) {
-    std::cerr << "lmp eval: this CPU lacks AVX-512 BF16; the bf16 arithmetic is computed without it (slowly)\n";
+  using Reduced = nn::Bf16Net<Net>;
+  std::vector<std::unique_ptr<Reduced>> reduced;
+  if (precision == "bf16") {
+    for (const auto& net : nets) reduced.push_back(std::make_unique<Reduced>(*net));
+    if (!Reduced::accelerated()) {
+      std::cerr << "lmp eval: this CPU lacks AVX-512 BF16; the bf16 arithmetic is computed without it (slowly)\n";
+    }
   }
-  auto [loss, scores] = data::score<Setup>(*net, set, ids, 1);  // the loss is the float network's
-  const std::vector<double> fp32_scores = reduced ? scores : std::vector<double>{};
+  // An ensemble's success probability is its members' mean; its loss (the float networks') too.
+  double loss = 0;
+  std::vector<double> scores(ids.size(), 0.0);
+  for (const auto& net : nets) {
+    const auto [member_loss, member_scores] = data::score<Setup>(*net, set, ids, 1);
+    loss += member_loss / members;
+    for (std::size_t k = 0; k < ids.size(); ++k) scores[k] += member_scores[k] / members;
+  }
+  const std::vector<double> fp32_scores = reduced.empty() ? std::vector<double>{} : scores;
   std::vector<bool> labels;
   double abs_error = 0, largest_difference = 0;
   std::size_t labelled = 0;
   std::vector<double> predicted, truth;
   // The network at the chosen precision (score() keeps only the float network's success).
   std::vector<float> patches;
-  std::vector<nn::TrainingSample<typename Setup::Net>> samples;
-  typename Setup::Net::Workspace ws;
+  std::vector<nn::TrainingSample<Net>> samples;
+  typename Net::Workspace ws;
   typename Reduced::Workspace reduced_ws;
   for (std::size_t start = 0, k = 0; start < ids.size(); start += 1024) {
     const auto part = std::span<const std::size_t>(ids).subspan(start, std::min<std::size_t>(1024, ids.size() - start));
     set.samples(part, patches, samples);
     for (const auto& s : samples) {
       labels.push_back(s.success);
-      // Planners on such a CPU run the float network; the figures here are bf16's on any CPU.
-      const auto e = !reduced                 ? net->evaluate(s.patch, s.motion, ws)
-                     : Reduced::accelerated() ? reduced->evaluate(s.patch, s.motion, reduced_ws)
-                                              : reduced->head(reduced->features_without_avx512(s.patch, reduced_ws), s.motion);
-      if (reduced) {
-        largest_difference = std::max(largest_difference, std::abs(double(e.success) - scores[k]));
-        scores[k] = double(e.success);
+      double success = 0, regression = 0;
+      for (std::size_t m = 0; m < nets.size(); ++m) {
+        // Planners on such a CPU run the float network; the figures here are bf16's on any CPU.
+        const auto e = reduced.empty()          ? nets[m]->evaluate(s.patch, s.motion, ws)
+                       : Reduced::accelerated() ? reduced[m]->evaluate(s.patch, s.motion, reduced_ws)
+                                                : reduced[m]->head(reduced[m]->features_without_avx512(s.patch, reduced_ws), s.motion);
+        success += double(e.success) / members;
+        regression += double(e.regression) / members;
+      }
+      if (!reduced.empty()) {
+        largest_difference = std::max(largest_difference, std::abs(success - scores[k]));
+        scores[k] = success;
       }
       ++k;
       if (!s.has_regression) continue;
-      predicted.push_back(double(e.regression));
+      predicted.push_back(regression);
       truth.push_back(double(s.regression));
       abs_error += std::abs(predicted.back() - truth.back());
       ++labelled;
@@ -250,7 +278,8 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
     }
   }
   report["arithmetic"] = precision;  // ("precision" is the classifier's, at tau)
-  if (reduced) {
+  report["ensemble"] = nets.size();
+  if (!reduced.empty()) {
     report["bf16_accelerated"] = Reduced::accelerated();
     report["fp32_auc"] = roc_auc(fp32_scores, labels);
     report["largest_success_difference_from_fp32"] = largest_difference;
@@ -271,7 +300,7 @@ int eval_with(const Command& c, const data::Dataset& d, const nn::Safetensors& w
             << "% successful): AUC " << fixed(auc) << ", ECE " << fixed(ece) << ", precision " << fixed(100 * pr.precision, 2)
             << "% and recall " << fixed(100 * pr.recall, 2) << "% at tau " << tau << ", regression MAE "
             << fixed(labelled ? abs_error / double(labelled) : 0.0, 5) << "\n";
-  if (reduced) {
+  if (!reduced.empty()) {
     std::cout << "bf16: float AUC " << fixed(double(report["fp32_auc"])) << ", success probabilities within "
               << fixed(largest_difference, 5) << " of float\n";
   }
@@ -323,7 +352,8 @@ int run_train(const Command& c) {
 Command eval_command() {
   Command c("eval", "Evaluates a network on a split of a dataset: ROC AUC, calibration in 20 bins and\n"
                     "the expected calibration error, precision and recall at tau, regression error.");
-  c.required("weights", "MODEL.safetensors", "network weights")
+  c.required("weights", "MODEL.safetensors[,...]", "network weights; several, comma-separated, of one architecture:\n"
+                                                   "an ensemble, the mean of their estimates")
       .required("data", "DIR", "dataset directory")
       .option("split", "train|validation|evaluation", "which terrains", "evaluation")
       .option("tau", "T", "threshold for precision and recall (default: 0.98 diffdrive, 0.5 rover)")
@@ -336,9 +366,22 @@ Command eval_command() {
 
 int run_eval(const Command& c) {
   const data::Dataset d = data::read_dataset(c.text("data"));
-  const nn::Safetensors weights = nn::read_safetensors(c.text("weights"));
-  return with_setup_of(c, d, nn::architecture_of(weights), nullptr,
-                       [&]<class Setup>() { return eval_with<Setup>(c, d, weights); });
+  std::vector<std::string> files;
+  std::vector<nn::Safetensors> weights;
+  for (std::size_t at = 0; at <= c.text("weights").size();) {
+    const std::size_t comma = std::min(c.text("weights").find(',', at), c.text("weights").size());
+    files.push_back(c.text("weights").substr(at, comma - at));
+    if (files.back().empty()) c.fail("--weights needs a file between its commas, got '" + c.text("weights") + "'");
+    weights.push_back(nn::read_safetensors(files.back()));
+    const std::string architecture = nn::architecture_of(weights.back());
+    if (architecture != nn::architecture_of(weights.front())) {
+      c.fail("an ensemble's networks share one architecture: " + files.front() + " holds " +
+             nn::architecture_of(weights.front()) + ", " + files.back() + " " + architecture);
+    }
+    at = comma + 1;
+  }
+  return with_setup_of(c, d, nn::architecture_of(weights.front()), nullptr,
+                       [&]<class Setup>() { return eval_with<Setup>(c, d, files, weights); });
 }
 
 }  // namespace lmp::cli

@@ -753,6 +753,25 @@ import json, sys
 r = {name: json.load(open(f"{sys.argv[1]}/{name}.json")) for name in ("m1-evaluation", "untrained-evaluation")}
 assert r["m1-evaluation"]["auc"] > 0.75 > r["untrained-evaluation"]["auc"], (r["m1-evaluation"]["auc"], r["untrained-evaluation"]["auc"])
 PY
+# An ensemble (several --weights): of one network twice, exactly that network's report; of two,
+# their mean, whose loss is the mean of theirs (tests/python/test_eval_ensemble.py checks its
+# probabilities against the module's).
+expect_success "eval an ensemble of one network twice" "$lmp" eval --weights "$dir/m1.safetensors,$dir/m1.safetensors" \
+  --data "$dir/ds1" --out "$dir/m1-twice.json"
+expect_success "eval an ensemble of two networks" "$lmp" eval --weights "$dir/m1.safetensors,$dir/untrained.safetensors" \
+  --data "$dir/ds1" --out "$dir/ensemble.json"
+"$lmp_python" - "$dir" <<'PY' && ok || bad "eval: an ensemble of one network twice is that network, of two their mean"
+import json, sys
+r = {name: json.load(open(f"{sys.argv[1]}/{name}.json")) for name in ("m1-evaluation", "untrained-evaluation", "m1-twice", "ensemble")}
+same = lambda report: {k: v for k, v in report.items() if k not in ("weights", "ensemble")}
+assert same(r["m1-twice"]) == same(r["m1-evaluation"]) and r["m1-twice"]["ensemble"] == 2 and r["m1-evaluation"]["ensemble"] == 1
+mean_loss = (r["m1-evaluation"]["loss"] + r["untrained-evaluation"]["loss"]) / 2
+assert abs(r["ensemble"]["loss"] - mean_loss) < 1e-9 and r["ensemble"]["auc"] != r["m1-evaluation"]["auc"], r["ensemble"]
+PY
+expect_error "eval: an empty ensemble member" "--weights needs a file between its commas" \
+  "$lmp" eval --weights "$dir/m1.safetensors,,$dir/m1.safetensors" --data "$dir/ds1" --out "$dir/r.json"
+expect_error "eval: an ensemble of two architectures" "an ensemble's networks share one architecture: $dir/m1.safetensors holds DiffDriveNet" \
+  "$lmp" eval --weights "$dir/m1.safetensors,$models/rover.safetensors" --data "$dir/ds1" --out "$dir/r.json"
 expect_error "train: wrong setup" "does not match the dataset" train --setup rover --out "$dir/m3.safetensors"
 expect_error "train: zero epochs" "--epochs must be in" train --epochs 0 --out "$dir/m3.safetensors"
 expect_error "train: negative learning rate" "--lr' must be positive" train --lr -1 --out "$dir/m3.safetensors"
