@@ -191,7 +191,8 @@ int eval_with(const Command& c, const data::Dataset& d, const std::vector<std::s
       std::cerr << "lmp eval: this CPU lacks AVX-512 BF16; the bf16 arithmetic is computed without it (slowly)\n";
     }
   }
-  // An ensemble's success probability is its members' mean; its loss (the float networks') too.
+  // An ensemble's success probability is its members' mean. Its loss is reported as the mean of
+  // the members' (float) losses, under its own name: it is not the loss of the mean.
   double loss = 0;
   std::vector<double> scores(ids.size(), 0.0);
   for (const auto& net : nets) {
@@ -250,7 +251,7 @@ int eval_with(const Command& c, const data::Dataset& d, const std::vector<std::s
                               {"setup", d.manifest.setup},
                               {"motions", ids.size()},
                               {"success_rate", double(positives) / double(ids.size())},
-                              {"loss", loss},
+                              {nets.size() == 1 ? "loss" : "members_mean_loss", loss},
                               {"auc", auc},
                               {"ece", ece},
                               {"calibration", experiment::calibration_json(table)},
@@ -350,10 +351,12 @@ int run_train(const Command& c) {
 }
 
 Command eval_command() {
-  Command c("eval", "Evaluates a network on a split of a dataset: ROC AUC, calibration in 20 bins and\n"
-                    "the expected calibration error, precision and recall at tau, regression error.");
-  c.required("weights", "MODEL.safetensors[,...]", "network weights; several, comma-separated, of one architecture:\n"
-                                                   "an ensemble, the mean of their estimates")
+  Command c("eval", "Evaluates a network, or an ensemble of them, on a split of a dataset: ROC AUC,\n"
+                    "calibration in 20 bins and the expected calibration error, precision and recall at\n"
+                    "tau, regression error.");
+  c.required("weights", "MODEL.safetensors[,...]", "network weights; several, separated by commas, of one\n"
+                                                   "architecture: an ensemble, each estimate the mean of theirs (in bf16,\n"
+                                                   "the largest change is the mean's)")
       .required("data", "DIR", "dataset directory")
       .option("split", "train|validation|evaluation", "which terrains", "evaluation")
       .option("tau", "T", "threshold for precision and recall (default: 0.98 diffdrive, 0.5 rover)")
@@ -365,20 +368,26 @@ Command eval_command() {
 }
 
 int run_eval(const Command& c) {
-  const data::Dataset d = data::read_dataset(c.text("data"));
+  const std::string list = c.text("weights");
   std::vector<std::string> files;
-  std::vector<nn::Safetensors> weights;
-  for (std::size_t at = 0; at <= c.text("weights").size();) {
-    const std::size_t comma = std::min(c.text("weights").find(',', at), c.text("weights").size());
-    files.push_back(c.text("weights").substr(at, comma - at));
-    if (files.back().empty()) c.fail("--weights needs a file between its commas, got '" + c.text("weights") + "'");
-    weights.push_back(nn::read_safetensors(files.back()));
-    const std::string architecture = nn::architecture_of(weights.back());
-    if (architecture != nn::architecture_of(weights.front())) {
-      c.fail("an ensemble's networks share one architecture: " + files.front() + " holds " +
-             nn::architecture_of(weights.front()) + ", " + files.back() + " " + architecture);
-    }
+  for (std::size_t at = 0; at <= list.size();) {
+    const std::size_t comma = std::min(list.find(',', at), list.size());
+    files.push_back(list.substr(at, comma - at));
+    if (files.back().empty()) c.fail("--weights has an empty file name in '" + list + "' (a leading, trailing or doubled comma?)");
     at = comma + 1;
+  }
+  const data::Dataset d = data::read_dataset(c.text("data"));
+  std::vector<nn::Safetensors> weights;
+  const auto architecture = [&](std::size_t k) {
+    const std::string name = nn::architecture_of(weights[k]);
+    return name.empty() ? std::string("no architecture") : name;
+  };
+  for (const auto& file : files) {
+    weights.push_back(nn::read_safetensors(file));
+    if (architecture(weights.size() - 1) != architecture(0)) {
+      c.fail("--weights: an ensemble's networks must share one architecture, but " + files.front() + " holds " +
+             architecture(0) + " and " + file + " " + architecture(weights.size() - 1));
+    }
   }
   return with_setup_of(c, d, nn::architecture_of(weights.front()), nullptr,
                        [&]<class Setup>() { return eval_with<Setup>(c, d, files, weights); });

@@ -753,9 +753,9 @@ import json, sys
 r = {name: json.load(open(f"{sys.argv[1]}/{name}.json")) for name in ("m1-evaluation", "untrained-evaluation")}
 assert r["m1-evaluation"]["auc"] > 0.75 > r["untrained-evaluation"]["auc"], (r["m1-evaluation"]["auc"], r["untrained-evaluation"]["auc"])
 PY
-# An ensemble (several --weights): of one network twice, exactly that network's report; of two,
-# their mean, whose loss is the mean of theirs (tests/python/test_eval_ensemble.py checks its
-# probabilities against the module's).
+# An ensemble (several --weights): of one network twice, exactly that network's report, in float
+# and in bf16; of two, the members' losses averaged (tests/python/test_eval_ensemble.py checks its
+# AUC against the mean of the module's predictions).
 expect_success "eval an ensemble of one network twice" "$lmp" eval --weights "$dir/m1.safetensors,$dir/m1.safetensors" \
   --data "$dir/ds1" --out "$dir/m1-twice.json"
 expect_success "eval an ensemble of two networks" "$lmp" eval --weights "$dir/m1.safetensors,$dir/untrained.safetensors" \
@@ -764,13 +764,15 @@ expect_success "eval an ensemble of two networks" "$lmp" eval --weights "$dir/m1
 import json, sys
 r = {name: json.load(open(f"{sys.argv[1]}/{name}.json")) for name in ("m1-evaluation", "untrained-evaluation", "m1-twice", "ensemble")}
 same = lambda report: {k: v for k, v in report.items() if k not in ("weights", "ensemble")}
-assert same(r["m1-twice"]) == same(r["m1-evaluation"]) and r["m1-twice"]["ensemble"] == 2 and r["m1-evaluation"]["ensemble"] == 1
+twice = dict(r["m1-twice"]); twice["loss"] = twice.pop("members_mean_loss")
+assert same(twice) == same(r["m1-evaluation"]) and twice["ensemble"] == 2 and r["m1-evaluation"]["ensemble"] == 1
 mean_loss = (r["m1-evaluation"]["loss"] + r["untrained-evaluation"]["loss"]) / 2
-assert abs(r["ensemble"]["loss"] - mean_loss) < 1e-9 and r["ensemble"]["auc"] != r["m1-evaluation"]["auc"], r["ensemble"]
+assert "loss" not in r["ensemble"] and abs(r["ensemble"]["members_mean_loss"] - mean_loss) < 1e-9, r["ensemble"]
+assert r["ensemble"]["auc"] != r["m1-evaluation"]["auc"], r["ensemble"]
 PY
-expect_error "eval: an empty ensemble member" "--weights needs a file between its commas" \
+expect_error "eval: an empty ensemble member" "--weights has an empty file name in '$dir/m1.safetensors,,$dir/m1.safetensors'" \
   "$lmp" eval --weights "$dir/m1.safetensors,,$dir/m1.safetensors" --data "$dir/ds1" --out "$dir/r.json"
-expect_error "eval: an ensemble of two architectures" "an ensemble's networks share one architecture: $dir/m1.safetensors holds DiffDriveNet" \
+expect_error "eval: an ensemble of two architectures" "--weights: an ensemble's networks must share one architecture, but $dir/m1.safetensors holds DiffDriveNet and" \
   "$lmp" eval --weights "$dir/m1.safetensors,$models/rover.safetensors" --data "$dir/ds1" --out "$dir/r.json"
 expect_error "train: wrong setup" "does not match the dataset" train --setup rover --out "$dir/m3.safetensors"
 expect_error "train: zero epochs" "--epochs must be in" train --epochs 0 --out "$dir/m3.safetensors"
@@ -781,6 +783,14 @@ expect_error "eval: wrong network" "RoverNet" "$lmp" eval --weights "$models/rov
 # bfloat16 convolutions through lmp eval (the figures part checks the shipped rover model's).
 expect_success "eval in bf16" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --precision bf16 --out "$dir/m1-bf16.json"
 bf16_report "$dir/m1-bf16.json" 'r["motions"] == 500' && ok || bad "eval --precision bf16: the estimates and their difference from float ($(head -c 300 "$dir/m1-bf16.json"))"
+expect_success "eval in bf16, an ensemble of one network twice" "$lmp" eval --weights "$dir/m1.safetensors,$dir/m1.safetensors" \
+  --data "$dir/ds1" --precision bf16 --out "$dir/m1-twice-bf16.json"
+"$lmp_python" - "$dir/m1-bf16.json" "$dir/m1-twice-bf16.json" <<'PY' && ok || bad "eval --precision bf16: one network twice is that network"
+import json, sys
+one, twice = (json.load(open(f)) for f in sys.argv[1:])
+twice["loss"] = twice.pop("members_mean_loss")
+assert {k: v for k, v in one.items() if k not in ("weights", "ensemble")} == {k: v for k, v in twice.items() if k not in ("weights", "ensemble")}
+PY
 expect_error "eval: unknown precision" "--precision must be fp32 or bf16, got 'int4'" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --precision int4 --out "$dir/r.json"
 expect_error "eval: unknown split" "--split must be" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --split test --out "$dir/r.json"
 expect_error "eval: tau 1" "--tau must lie in (0, 1)" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --tau 1 --out "$dir/r.json"
