@@ -5,13 +5,17 @@
 // A small, strict command-line parser for the lmp tool: "--name value" or "--name=value"
 // options and "--flag" switches, declared with help text; anything undeclared is an error.
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <lmp/error.hpp>
@@ -170,5 +174,25 @@ class Command {
   std::vector<Option> options_;
   std::map<std::string, std::string> values_;
 };
+
+/// The parts of "a,b,c" between its commas, empty ones included ("" gives one empty part).
+inline std::vector<std::string> comma_separated(const std::string& text) {
+  std::vector<std::string> parts;
+  for (std::size_t begin = 0; begin <= text.size();) {
+    const std::size_t end = std::min(text.find(',', begin), text.size());
+    parts.push_back(text.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  return parts;
+}
+
+/// "a", "a or b", "a, b or c": a list of choices for a message.
+inline std::string one_of(std::initializer_list<std::string_view> names) {
+  std::string text;
+  for (auto it = names.begin(); it != names.end(); ++it) {
+    text += (it == names.begin() ? "" : std::next(it) == names.end() ? " or " : ", ") + std::string(*it);
+  }
+  return text;
+}
 
 }  // namespace lmp::cli

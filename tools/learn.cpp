@@ -49,12 +49,8 @@ int with_setup_of(const Command& c, const data::Dataset& d, const std::optional<
     const bool ran = ((network == Wider::Net::Arch::name && (result = f.template operator()<Wider>(), true)) || ...);
     if (ran) return result;
     if (!network || *network == Own::Net::Arch::name || !asked_by) return f.template operator()<Own>();
-    const std::string_view names[] = {Own::Net::Arch::name, Wider::Net::Arch::name...};
-    std::string known(names[0]);
-    for (std::size_t k = 1; k < std::size(names); ++k) {
-      known += (k + 1 < std::size(names) ? ", " : " or ") + std::string(names[k]);
-    }
-    c.fail(std::string(asked_by) + " must be " + known + " for " + setup + " data, got '" + *network + "'");
+    c.fail(std::string(asked_by) + " must be " + one_of({Own::Net::Arch::name, Wider::Net::Arch::name...}) + " for " +
+           setup + " data, got '" + *network + "'");
   };
   if (setup == RoverSetup::name) return with.template operator()<RoverSetup>();
   if (setup == RoverSe2Setup::name) return with.template operator()<RoverSe2Setup, RoverSe2WideSetup, RoverSe2BigHeadSetup>();
@@ -156,22 +152,15 @@ int train_with(const Command& c, const data::Dataset& d) {
   return 0;
 }
 
-// The networks of `files` (one, or an ensemble), loaded.
-template <class Net>
-std::vector<std::unique_ptr<Net>> load_networks(const std::vector<std::string>& files, const std::vector<nn::Safetensors>& weights) {
-  std::vector<std::unique_ptr<Net>> nets;
-  for (std::size_t k = 0; k < files.size(); ++k) {
-    nets.push_back(std::make_unique<Net>());
-    nn::load_weights(*nets.back(), weights[k], files[k]);
-  }
-  return nets;
-}
-
 template <class Setup>
 int eval_with(const Command& c, const data::Dataset& d, const std::vector<std::string>& files,
               const std::vector<nn::Safetensors>& weights) {
   using Net = typename Setup::Net;
-  const auto nets = load_networks<Net>(files, weights);
+  std::vector<std::unique_ptr<Net>> nets;  // one, or an ensemble's members
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    nets.push_back(std::make_unique<Net>());
+    nn::load_weights(*nets.back(), weights[k], files[k]);
+  }
   const double members = double(nets.size());
   const data::TrainingSet<Setup> set(d);
   const std::string split_name = c.text("split");
@@ -368,13 +357,9 @@ Command eval_command() {
 }
 
 int run_eval(const Command& c) {
-  const std::string list = c.text("weights");
-  std::vector<std::string> files;
-  for (std::size_t at = 0; at <= list.size();) {
-    const std::size_t comma = std::min(list.find(',', at), list.size());
-    files.push_back(list.substr(at, comma - at));
-    if (files.back().empty()) c.fail("--weights has an empty file name in '" + list + "' (a leading, trailing or doubled comma?)");
-    at = comma + 1;
+  const std::vector<std::string> files = comma_separated(c.text("weights"));
+  if (std::find(files.begin(), files.end(), "") != files.end()) {
+    c.fail("--weights has an empty file name in '" + c.text("weights") + "' (a leading, trailing or doubled comma?)");
   }
   const data::Dataset d = data::read_dataset(c.text("data"));
   std::vector<nn::Safetensors> weights;

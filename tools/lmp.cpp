@@ -160,17 +160,20 @@ int run_predict_with(const Command& c, const lmp::nn::Safetensors& weights) {
   return 0;
 }
 
-int run_predict(const Command& c) {
-  const lmp::nn::Safetensors weights = lmp::nn::read_safetensors(c.text("weights"));
+// run_predict_with<Net> for the one of `Nets` that the weights name.
+template <class... Nets>
+int run_predict_as_named(const Command& c, const lmp::nn::Safetensors& weights) {
   const std::string architecture = lmp::nn::architecture_of(weights);
-  if (architecture == lmp::nn::DiffDriveNetArch::name) return run_predict_with<lmp::nn::DiffDriveNet<float>>(c, weights);
-  if (architecture == lmp::nn::RoverNetArch::name) return run_predict_with<lmp::nn::RoverNet<float>>(c, weights);
-  if (architecture == lmp::nn::RoverNetWideArch::name) return run_predict_with<lmp::nn::RoverNetWide<float>>(c, weights);
-  if (architecture == lmp::nn::RoverNetBigHeadArch::name) {
-    return run_predict_with<lmp::nn::RoverNetBigHead<float>>(c, weights);
-  }
-  throw lmp::Error(c.text("weights") + ": unknown architecture '" + architecture +
-                   "' in the metadata; expected DiffDriveNet, RoverNet, RoverNetWide or RoverNetBigHead");
+  int result = 0;
+  if (((architecture == Nets::Arch::name && (result = run_predict_with<Nets>(c, weights), true)) || ...)) return result;
+  throw lmp::Error(c.text("weights") + ": unknown architecture '" + architecture + "' in the metadata; expected " +
+                   lmp::cli::one_of({Nets::Arch::name...}));
+}
+
+int run_predict(const Command& c) {
+  using namespace lmp::nn;
+  return run_predict_as_named<DiffDriveNet<float>, RoverNet<float>, RoverNetWide<float>, RoverNetBigHead<float>>(
+      c, read_safetensors(c.text("weights")));
 }
 
 struct Entry {

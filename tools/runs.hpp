@@ -142,16 +142,13 @@ inline Heightmap read_map(const Command& c) {
 inline std::vector<double> numbers(const Command& c, const std::string& option, std::size_t min_count, std::size_t max_count) {
   const std::string text = c.text(option);
   std::vector<double> values;
-  std::size_t begin = 0;
-  while (begin <= text.size()) {
-    const std::size_t end = std::min(text.find(',', begin), text.size());
+  for (const std::string& part : comma_separated(text)) {
     double v = 0;
-    const auto [ptr, ec] = std::from_chars(text.data() + begin, text.data() + end, v);
-    if (ec != std::errc() || ptr != text.data() + end || !std::isfinite(v)) {
+    const auto [ptr, ec] = std::from_chars(part.data(), part.data() + part.size(), v);
+    if (ec != std::errc() || ptr != part.data() + part.size() || !std::isfinite(v)) {
       c.fail("--" + option + " needs finite numbers separated by commas, got '" + text + "'");
     }
     values.push_back(v);
-    begin = end + 1;
   }
   if (values.size() < min_count || values.size() > max_count) {
     c.fail("--" + option + " needs " + (min_count == max_count ? std::to_string(min_count)

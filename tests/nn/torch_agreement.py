@@ -21,15 +21,14 @@ torch.manual_seed(0)
 rng = np.random.default_rng(0)
 worst, failures = 0.0, 0
 with tempfile.TemporaryDirectory() as tmp:
-    networks = ((lmp_nets.DiffDriveNet, 2.0), (lmp_nets.RoverNet, 2.0), (lmp_nets.RoverNetWide, 2.0),
-                (lmp_nets.RoverNetBigHead, 2.0))
-    for make, gain in networks:
+    networks = (lmp_nets.DiffDriveNet, lmp_nets.RoverNet, lmp_nets.RoverNetWide, lmp_nets.RoverNetBigHead)
+    for make in networks:
         net = make()
         # Larger random weights than PyTorch's default initialisation spread the outputs,
         # so that probabilities are neither all 0.5 nor saturated.
         with torch.no_grad():
             for p in net.parameters():
-                p.mul_(gain)
+                p.mul_(2.0)
         if net.architecture == "DiffDriveNet":  # lmp's training convention: v / 0.08, from the metadata
             net.motion_scale = torch.tensor([12.5, 1.0])
         weights = os.path.join(tmp, net.architecture + ".safetensors")
