@@ -13,6 +13,7 @@
 #include <iterator>
 #include <map>
 #include <optional>
+#include <ranges>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -187,12 +188,15 @@ inline std::vector<std::string> comma_separated(const std::string& text) {
 }
 
 /// "a", "a or b", "a, b or c": a list of choices for a message.
-inline std::string one_of(std::initializer_list<std::string_view> names) {
+template <std::ranges::forward_range Names>
+std::string one_of(const Names& names) {
   std::string text;
-  for (auto it = names.begin(); it != names.end(); ++it) {
-    text += (it == names.begin() ? "" : std::next(it) == names.end() ? " or " : ", ") + std::string(*it);
+  for (auto it = std::ranges::begin(names); it != std::ranges::end(names); ++it) {
+    text += (it == std::ranges::begin(names) ? "" : std::next(it) == std::ranges::end(names) ? " or " : ", ") +
+            std::string(std::string_view(*it));
   }
   return text;
 }
+inline std::string one_of(std::initializer_list<std::string_view> names) { return one_of<decltype(names)>(names); }
 
 }  // namespace lmp::cli

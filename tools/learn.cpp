@@ -11,6 +11,8 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <ranges>
+#include <span>
 #include <string>
 
 #include <lmp/data/training_set.hpp>
@@ -71,6 +73,34 @@ std::string shortest(double x) {
   return {text, end};
 }
 
+// The failure numbers that --leave-out names (the setup's failure reasons, comma-separated).
+template <class Setup>
+std::vector<int> left_out_failures(const Command& c) {
+  std::vector<int> out;
+  if (!c.is_set("leave-out")) return out;
+  const auto reasons = std::span(Setup::failure_names).subspan(1);  // 0, "none", is success
+  for (const std::string& name : comma_separated(c.text("leave-out"))) {
+    const auto it = std::ranges::find(reasons, std::string_view(name), [](const char* r) { return std::string_view(r); });
+    if (it == reasons.end()) {
+      c.fail("--leave-out: '" + name + "' is not a reason why " + std::string(Setup::name) + " motions fail (" +
+             one_of(reasons) + ")");
+    }
+    out.push_back(int(it - reasons.begin()) + 1);
+  }
+  return out;
+}
+
+// How many of records `ids` failed for each of `reasons`, by name.
+template <class Setup>
+nlohmann::json left_out_counts(const data::Dataset& d, std::span<const std::size_t> ids, std::span<const int> reasons) {
+  nlohmann::json counts = nlohmann::json::object();
+  for (const int r : reasons) {
+    counts[Setup::failure_names[std::size_t(r)]] =
+        std::ranges::count_if(ids, [&](std::size_t i) { return d.motions[i].failure == r; });
+  }
+  return counts;
+}
+
 template <class Setup>
 int train_with(const Command& c, const data::Dataset& d) {
   const data::TrainingSet<Setup> set(d);
@@ -104,13 +134,20 @@ int train_with(const Command& c, const data::Dataset& d) {
     o.train_terrains = std::size_t(asked);
     train = data::first_terrains(d, std::move(train), *o.train_terrains);
   }
+  o.left_out_failures = left_out_failures<Setup>(c);
+  const std::size_t before = train.size();
+  train = data::without_failures(d, std::move(train), o.left_out_failures);
   o.checkpoint = c.text("out") + ".checkpoint";
   auto net = std::make_unique<typename Setup::Net>();
   if (std::filesystem::exists(o.checkpoint)) std::cout << "resuming from " << o.checkpoint.string() << "\n";
   std::cout << "training " << Setup::Net::Arch::name << " (" << Setup::Net::parameter_count << " parameters) on "
             << train.size() << " motions"
             << (o.train_terrains ? " of the first " + std::to_string(*o.train_terrains) + " training terrains" : "")
-            << ", validating on " << set.split(data::Split::validation).size() << "\n";
+            << (o.left_out_failures.empty() ? std::string()
+                                            : " (" + std::to_string(before - train.size()) + " that failed " +
+                                                  data::failure_list<Setup>(o.left_out_failures) + " left out)")
+            << ", validating on "
+            << data::without_failures(d, set.split(data::Split::validation), o.left_out_failures).size() << "\n";
   std::unique_ptr<ProgressBar> bar;
   int epoch = 0;
   std::size_t previous = 0;
@@ -145,6 +182,7 @@ int train_with(const Command& c, const data::Dataset& d) {
                                           {"threads", std::to_string(o.threads)},
                                           {"lmp_version", std::string(version_string)}};
   if (o.train_terrains) meta["train_terrains"] = std::to_string(*o.train_terrains);
+  if (!o.left_out_failures.empty()) meta["left_out_failures"] = data::failure_list<Setup>(o.left_out_failures);
   nn::save_weights(*net, c.text("out"), meta);
   std::filesystem::remove(o.checkpoint);  // the model holds what it was for
   std::cout << "wrote " << c.text("out") << ": epoch " << best->epoch << " of " << reports.size()
@@ -166,8 +204,15 @@ int eval_with(const Command& c, const data::Dataset& d, const std::vector<std::s
   const std::string split_name = c.text("split");
   const auto found = std::find(data::split_names.begin(), data::split_names.end(), split_name);
   if (found == data::split_names.end()) c.fail("--split must be train, validation or evaluation, got '" + split_name + "'");
-  const auto ids = set.split(data::Split(found - data::split_names.begin()));
-  if (ids.empty()) c.fail("the dataset has no " + split_name + " terrains");
+  const auto all = set.split(data::Split(found - data::split_names.begin()));
+  if (all.empty()) c.fail("the dataset has no " + split_name + " terrains");
+  const auto reasons = left_out_failures<Setup>(c);
+  const auto ids = data::without_failures(d, all, reasons);
+  const auto succeeded = std::ranges::count_if(ids, [&](std::size_t i) { return d.motions[i].success; });
+  if (succeeded == 0 || std::size_t(succeeded) == ids.size()) {
+    c.fail("the " + split_name + " motions" + (reasons.empty() ? "" : " that --leave-out leaves") + " are all " +
+           (succeeded == 0 ? "failures" : "successes") + ": an AUC needs both");
+  }
   const double tau = c.is_set("tau") ? c.real("tau") : Setup::tau;
   if (!(tau > 0 && tau < 1)) c.fail("--tau must lie in (0, 1), got " + c.text("tau"));
   const std::string precision = c.text("precision");
@@ -267,6 +312,7 @@ int eval_with(const Command& c, const data::Dataset& d, const std::vector<std::s
                                     {"auc", both ? nlohmann::json(roc_auc(family_scores, family_labels)) : nlohmann::json(nullptr)}};
     }
   }
+  if (!reasons.empty()) report["left_out"] = left_out_counts<Setup>(d, all, reasons);
   report["arithmetic"] = precision;  // ("precision" is the classifier's, at tau)
   report["ensemble"] = nets.size();
   if (!reduced.empty()) {
@@ -286,6 +332,7 @@ int eval_with(const Command& c, const data::Dataset& d, const std::vector<std::s
     }
     std::cout << "wrote " << dir.string() << "/{roc,calibration,regression}.png\n";
   }
+  if (!reasons.empty()) std::cout << "left out " << report["left_out"].dump() << "\n";
   std::cout << split_name << ": " << ids.size() << " motions (" << fixed(100.0 * double(positives) / double(ids.size()), 1)
             << "% successful): AUC " << fixed(auc) << ", ECE " << fixed(ece) << ", precision " << fixed(100 * pr.precision, 2)
             << "% and recall " << fixed(100 * pr.recall, 2) << "% at tau " << tau << ", regression MAE "
@@ -307,6 +354,11 @@ int eval_with(const Command& c, const data::Dataset& d, const std::vector<std::s
 
 }  // namespace
 
+constexpr const char* leave_out_help =
+    "leave out the motions that failed for these reasons, comma-separated (e.g. off_map:\n"
+    "a rover motion that left the simulated terrain failed where the terrain ends, and\n"
+    "plans keep inside the map)";
+
 Command train_command() {
   Command c("train", "Trains a setup's network on a dataset (patches cut from its terrains on the fly,\n"
                      "split by terrain as the dataset says), with early stopping on the validation\n"
@@ -327,6 +379,7 @@ Command train_command() {
       .option("lr-decay", "F", "multiplies the learning rate after each epoch without a better validation loss", "1")
       .option("train-terrains", "N", "train on the first N training terrains only, in the dataset's order (rover-se2: 11 per round of its families) (default: all)")
       .option("regression-weight", "W", "weight of the regression's squared error (default: 0.25 rover, 1 diffdrive)")
+      .option("leave-out", "REASONS", leave_out_help)
       .option("seed", "S", "random seed (initialisation, shuffling, dropout)", "0")
       .option("threads", "T", "worker threads", "1");
   return c;
@@ -351,6 +404,7 @@ Command eval_command() {
       .option("tau", "T", "threshold for precision and recall (default: 0.98 diffdrive, 0.5 rover)")
       .option("precision", "fp32|bf16", "the trunk's convolutions in float or bfloat16 (bf16 also reports the float\n"
                                         "AUC and the largest change of a success probability)", "fp32")
+      .option("leave-out", "REASONS", leave_out_help)
       .required("out", "REPORT.json", "report to write")
       .option("pictures", "DIR", "also write roc.png, calibration.png and regression.png there");
   return c;

@@ -284,6 +284,53 @@ TEST_CASE("training set: first_terrains keeps the records of the first terrains 
   CHECK_THROWS_AS((void)lmp::data::first_terrains(d, ids, 0), lmp::Error);
 }
 
+TEST_CASE("training set: without_failures leaves out the records that failed for the reasons given") {
+  lmp::data::Dataset d;
+  d.manifest = lmp::data::Manifest::of<lmp::RoverSetup>();
+  d.manifest.terrains.resize(1);
+  const std::vector<int> failure_of{0, 5, 2, 5, 0, 4, 5, 2};  // none, off_map, stuck, off_map, ...
+  d.motions.resize(failure_of.size());
+  for (std::size_t i = 0; i < d.motions.size(); ++i) d.motions[i].failure = failure_of[i], d.motions[i].success = failure_of[i] == 0;
+  const std::vector<std::size_t> ids{0, 1, 2, 3, 4, 5, 7};  // not 6
+  CHECK(lmp::data::without_failures(d, ids, std::vector<int>{5}) == std::vector<std::size_t>{0, 2, 4, 5, 7});
+  CHECK(lmp::data::without_failures(d, ids, std::vector<int>{2, 5}) == std::vector<std::size_t>{0, 4, 5});
+  CHECK(lmp::data::without_failures(d, ids, std::vector<int>{}) == ids);
+  CHECK(lmp::data::failure_list<lmp::RoverSetup>(std::vector<int>{2, 5}) == "stuck,off_map");
+  CHECK(lmp::data::failure_list<lmp::RoverSetup>(std::vector<int>{}) == "none");
+}
+
+TEST_CASE("training set: fit() without off_map failures trains on the rest, and its checkpoint says so") {
+  lmp::data::Dataset d = rule_dataset(120);
+  std::size_t kept = 0, validation_left_out = 0;
+  for (std::size_t i = 0; i < d.motions.size(); ++i) {
+    auto& r = d.motions[i];
+    if (!r.success && i % 2 == 0) r.failure = 5;  // off_map, on both terrains
+    const auto split = d.manifest.terrains[r.terrain].split;
+    kept += split == lmp::data::Split::train && r.failure != 5;
+    validation_left_out += split == lmp::data::Split::validation && r.failure == 5;
+  }
+  REQUIRE(validation_left_out > 0);
+  REQUIRE(kept < 80);  // some training motions are left out
+  const lmp::data::TrainingSet<lmp::RoverSetup> set(d);
+  const lmp::test::TempDir dir;
+  lmp::data::FitOptions o;
+  o.epochs = 1, o.batch = 16, o.threads = 2, o.left_out_failures = {5}, o.checkpoint = dir / "model.checkpoint";
+  std::size_t total = 0;
+  auto net = std::make_unique<lmp::RoverSetup::Net>();
+  (void)lmp::data::fit<lmp::RoverSetup>(*net, set, o, [&](std::size_t, std::size_t t) { total = t; }, [](const auto&) {});
+  CHECK(total == 2 * kept);  // with the mirrored copies
+  const auto saved = lmp::data::read_checkpoint(o.checkpoint);
+  CHECK(saved.options.at("left_out_failures") == "off_map");
+  CHECK(saved.options.at("training_motions") == std::to_string(2 * kept));
+  // Resuming without leaving them out is another run.
+  o.left_out_failures.clear();
+  CHECK_THROWS_WITH_AS((void)lmp::data::fit<lmp::RoverSetup>(*net, set, o, [](auto, auto) {}, [](const auto&) {}),
+                       doctest::Contains("with left_out_failures off_map, this one has none"), lmp::Error);
+  o.left_out_failures = {0};  // "none" is success, not a reason
+  CHECK_THROWS_WITH_AS((void)lmp::data::fit<lmp::RoverSetup>(*net, set, o, [](auto, auto) {}, [](const auto&) {}),
+                       "training: 0 is not a failure reason of rover motions", lmp::Error);
+}
+
 TEST_CASE("training set: fit() on the first training terrain trains on its motions, and its checkpoint says so") {
   lmp::data::Dataset d = rule_dataset(120);
   d.manifest.terrains.push_back(d.manifest.terrains[0]);  // a second training terrain: terrain 2

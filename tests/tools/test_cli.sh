@@ -780,6 +780,30 @@ expect_error "train: negative learning rate" "--lr' must be positive" train --lr
 expect_error "train: a learning-rate decay above 1" "--lr-decay must be in (0, 1], got 1.5" train --lr-decay 1.5 --out "$dir/m3.safetensors"
 expect_error "train: no dataset" "nowhere/dataset.json: cannot open" "$lmp" train --data "$dir/nowhere" --out "$dir/m3.safetensors"
 expect_error "eval: wrong network" "RoverNet" "$lmp" eval --weights "$models/rover.safetensors" --data "$dir/ds1" --out "$dir/r.json"
+# --leave-out REASONS (tests/python/test_eval_leave_out.py checks real off_map failures on
+# data/rover-se2). ds1's motions fail only on contact: leaving out off_map leaves them all, the
+# same weights, and says so; leaving out contact leaves nothing to rank.
+expect_success "train leaving out off_map failures" train --leave-out off_map --out "$dir/m1o.safetensors"
+grep -q "(0 that failed off_map left out)" "$dir/out" &&
+  "$lmp_python" - "$dir/m1.safetensors" "$dir/m1o.safetensors" <<PY && ok || bad "train --leave-out off_map on data without such failures: the same weights, recorded ($(cat "$dir/out"))"
+import sys; sys.path.insert(0, "$dir")
+from safetensors_read import read
+(h1, w1), (h2, w2) = read(sys.argv[1]), read(sys.argv[2])
+assert w1 == w2 and "left_out_failures" not in h1["__metadata__"] and h2["__metadata__"]["left_out_failures"] == "off_map"
+PY
+expect_success "eval leaving out off_map failures" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --leave-out off_map --out "$dir/r-o.json"
+"$lmp_python" - "$dir/report.json" "$dir/r-o.json" <<'PY' && ok || bad "eval --leave-out off_map on data without such failures: the same figures, and a count of 0"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:])
+assert b.pop("left_out") == {"off_map": 0} and "left_out" not in a
+assert all(a[k] == b[k] for k in ("motions", "auc", "ece", "loss", "calibration")), (a, b)
+PY
+expect_error "eval: leaving out every failure" "the evaluation motions that --leave-out leaves are all successes: an AUC needs both" \
+  "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --leave-out contact --out "$dir/r.json"
+expect_error "eval: an unknown failure reason" "--leave-out: 'bogus' is not a reason why diffdrive motions fail (contact, stuck, flipped, timeout or off_map)" \
+  "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --leave-out off_map,bogus --out "$dir/r.json"
+expect_error "train: success is not a failure reason" "--leave-out: 'none' is not a reason why diffdrive motions fail" \
+  train --leave-out none --out "$dir/m3.safetensors"
 # bfloat16 convolutions through lmp eval (the figures part checks the shipped rover model's).
 expect_success "eval in bf16" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --precision bf16 --out "$dir/m1-bf16.json"
 bf16_report "$dir/m1-bf16.json" 'r["motions"] == 500' && ok || bad "eval --precision bf16: the estimates and their difference from float ($(head -c 300 "$dir/m1-bf16.json"))"

@@ -133,6 +133,9 @@ struct FitOptions {
   /// Train on the first this many training terrains only (in the manifest's order; default:
   /// all), e.g. to measure how the model grows with its data.
   std::optional<std::size_t> train_terrains{};
+  /// Train and validate without the motions that failed for these reasons (failure numbers of
+  /// the setup's failure_names; see without_failures).
+  std::vector<int> left_out_failures{};
   /// Where to save a TrainingCheckpoint after every epoch (none if empty); if the file exists,
   /// training resumes from it, and gives what the uninterrupted run would have given.
   std::filesystem::path checkpoint{};
@@ -237,6 +240,24 @@ inline std::vector<std::size_t> first_terrains(const Dataset& d, std::vector<std
   return ids;
 }
 
+/// Failure numbers by the setup's names, "a,b" ("none" for no number), as weight files and
+/// checkpoints record them.
+template <RobotSetup Setup>
+std::string failure_list(std::span<const int> reasons) {
+  std::string text;
+  for (const int r : reasons) text += (text.empty() ? "" : ",") + std::string(Setup::failure_names[std::size_t(r)]);
+  return text.empty() ? "none" : text;
+}
+
+/// The records of `ids` (records of d, not mirrored copies) whose failure is none of `reasons`
+/// (failure numbers). A rover motion that drove off the simulated terrain (off_map) failed
+/// where the terrain ends, not because of it; plans keep inside the map, so training and
+/// evaluation may leave such motions out.
+inline std::vector<std::size_t> without_failures(const Dataset& d, std::vector<std::size_t> ids, std::span<const int> reasons) {
+  std::erase_if(ids, [&](std::size_t i) { return std::ranges::find(reasons, d.motions[i].failure) != reasons.end(); });
+  return ids;
+}
+
 /// Trains `net` from He initialisation on the training terrains with Adam, shuffling every
 /// epoch, and keeps the parameters of the epoch with the lowest validation loss (early stopping
 /// after `patience` epochs without improvement). Deterministic for a seed and thread count.
@@ -257,8 +278,13 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
   if (!(regression_weight >= 0) || !std::isfinite(regression_weight)) {
     throw Error("training: the regression weight must be finite and not negative");
   }
-  auto train = set.split(Split::train);
-  const auto validation = set.split(Split::validation);
+  for (const int reason : o.left_out_failures) {
+    if (reason < 1 || std::size_t(reason) >= std::size(Setup::failure_names)) {
+      throw Error("training: " + std::to_string(reason) + " is not a failure reason of " + std::string(Setup::name) + " motions");
+    }
+  }
+  auto train = without_failures(set.dataset(), set.split(Split::train), o.left_out_failures);
+  const auto validation = without_failures(set.dataset(), set.split(Split::validation), o.left_out_failures);
   if (train.empty() || validation.empty()) throw Error("training: the dataset needs train and validation terrains");
   if (o.train_terrains) train = first_terrains(set.dataset(), std::move(train), *o.train_terrains);
 
@@ -300,7 +326,8 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
       {"seed", std::to_string(o.seed)},            {"threads", std::to_string(o.threads)},
       {"regression_weight", exact(regression_weight)}, {"training_motions", std::to_string(train.size())},
       {"motions_hash", motions_hash(set.dataset())}, {"learning_rate_decay", exact(o.learning_rate_decay)},
-      {"train_terrains", o.train_terrains ? std::to_string(*o.train_terrains) : "all"}};
+      {"train_terrains", o.train_terrains ? std::to_string(*o.train_terrains) : "all"},
+      {"left_out_failures", failure_list<Setup>(o.left_out_failures)}};
   if (!o.checkpoint.empty() && std::filesystem::exists(o.checkpoint)) {
     TrainingCheckpoint saved;
     try {
@@ -310,6 +337,7 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
     }
     saved.options.try_emplace("learning_rate_decay", exact(1));  // written before the decay existed
     saved.options.try_emplace("train_terrains", "all");  // written before train_terrains existed
+    saved.options.try_emplace("left_out_failures", "none");  // before motions could be left out
     for (const auto& [key, value] : options) {
       const auto it = saved.options.find(key);
       const std::string was = it == saved.options.end() ? "none" : it->second;
