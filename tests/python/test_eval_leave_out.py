@@ -28,14 +28,12 @@ def test_leaving_out_off_map_failures():
     columns = d.columns()
     on_split = columns["split"] == list(columns["split_names"]).index("validation")
     off_map = columns["failure"] == list(columns["failure_reasons"]).index("off_map")
-    ids = np.flatnonzero(on_split & ~off_map)
-    assert r["left_out"] == {"off_map": int((on_split & off_map).sum())} and r["left_out"]["off_map"] > 0
-    assert r["motions"] == len(ids)
-    patches, motions = d.samples([int(i) for i in ids])
-    p = lmp.Network("rover-se2", weights).predict(patches, motions)[:, 0].astype(float)
-    labels = columns["success"][ids].astype(bool)
-    assert abs(r["auc"] - roc_auc(p, labels)) < 1e-6
     everything = np.flatnonzero(on_split)
+    kept = ~off_map[everything]
+    assert r["left_out"] == {"off_map": int((~kept).sum())} and r["left_out"]["off_map"] > 0
+    assert r["motions"] == int(kept.sum())
     patches, motions = d.samples([int(i) for i in everything])
-    p_all = lmp.Network("rover-se2", weights).predict(patches, motions)[:, 0].astype(float)
-    assert abs(r["auc"] - roc_auc(p_all, columns["success"][everything].astype(bool))) > 1e-3  # it left out something that counts
+    p = lmp.Network("rover-se2", weights).predict(patches, motions)[:, 0].astype(float)
+    labels = columns["success"][everything].astype(bool)
+    assert abs(r["auc"] - roc_auc(p[kept], labels[kept])) < 1e-6
+    assert abs(r["auc"] - roc_auc(p, labels)) > 1e-3  # it left out something that counts
