@@ -14,7 +14,7 @@ motion at the heading towards the goal), the target in that pose's frame. For th
 estimates and for each WEIGHTS file it prints the mean predicted path success over the solved
 paths against their executed success, and predicted against observed success of the first,
 middle and last motions that ran; for each file also its largest difference from the planner's
-estimates (about 1e-7 for the weights the experiment planned with). Needs the lmp module."""
+estimates (within 2e-7 for the weights the experiment planned with). Needs the lmp module."""
 import argparse
 import math
 import os
@@ -23,7 +23,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from experiment_misses import BadInput, load, read_json  # noqa: E402
+from experiment_misses import BadInput, load  # noqa: E402
 
 
 def poses(setup, start, goal, path):
@@ -31,7 +31,9 @@ def poses(setup, start, goal, path):
     xy = np.asarray([q[:2] for q in path], float)
     heading = np.full(len(xy) - 1, math.atan2(goal[1] - start[1], goal[0] - start[0]))
     if setup == "rover-se2":
-        heading[1:] = np.arctan2(np.diff(xy[:-1, 1]), np.diff(xy[:-1, 0]))
+        for i in range(1, len(heading)):  # a motion of no length keeps the heading (TravelHeadingSpace)
+            d = xy[i] - xy[i - 1]
+            heading[i] = math.atan2(d[1], d[0]) if d.any() else heading[i - 1]
     return np.column_stack([xy[:-1], heading]), xy[1:]
 
 

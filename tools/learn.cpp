@@ -73,29 +73,30 @@ std::string shortest(double x) {
   return {text, end};
 }
 
-// The failure numbers that --leave-out names (the setup's failure reasons, comma-separated).
-template <class Setup>
-std::vector<int> left_out_failures(const Command& c) {
+// The failure numbers that --leave-out names (the dataset's failure reasons, comma-separated),
+// sorted, each once.
+std::vector<int> left_out_failures(const Command& c, const data::Dataset& d) {
   std::vector<int> out;
   if (!c.is_set("leave-out")) return out;
-  const auto reasons = std::span(Setup::failure_names).subspan(1);  // 0, "none", is success
+  const auto reasons = std::span(d.manifest.failure_reasons).subspan(1);  // 0, "none", is success
   for (const std::string& name : comma_separated(c.text("leave-out"))) {
-    const auto it = std::ranges::find(reasons, std::string_view(name), [](const char* r) { return std::string_view(r); });
+    const auto it = std::ranges::find(reasons, name);
     if (it == reasons.end()) {
-      c.fail("--leave-out: '" + name + "' is not a reason why " + std::string(Setup::name) + " motions fail (" +
+      c.fail("--leave-out: '" + name + "' is not a reason why the dataset's " + d.manifest.setup + " motions fail (" +
              one_of(reasons) + ")");
     }
     out.push_back(int(it - reasons.begin()) + 1);
   }
+  std::ranges::sort(out);
+  out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 
 // How many of records `ids` failed for each of `reasons`, by name.
-template <class Setup>
 nlohmann::json left_out_counts(const data::Dataset& d, std::span<const std::size_t> ids, std::span<const int> reasons) {
   nlohmann::json counts = nlohmann::json::object();
   for (const int r : reasons) {
-    counts[Setup::failure_names[std::size_t(r)]] =
+    counts[d.manifest.failure_reasons[std::size_t(r)]] =
         std::ranges::count_if(ids, [&](std::size_t i) { return d.motions[i].failure == r; });
   }
   return counts;
@@ -122,7 +123,6 @@ int train_with(const Command& c, const data::Dataset& d) {
       c.fail("--regression-weight must be finite and not negative, got " + c.text("regression-weight"));
     }
   }
-  auto train = set.split(data::Split::train);
   if (c.is_set("train-terrains")) {
     const std::int64_t asked = c.integer("train-terrains");
     const auto has = std::count_if(d.manifest.terrains.begin(), d.manifest.terrains.end(),
@@ -132,22 +132,22 @@ int train_with(const Command& c, const data::Dataset& d) {
              c.text("train-terrains"));
     }
     o.train_terrains = std::size_t(asked);
-    train = data::first_terrains(d, std::move(train), *o.train_terrains);
   }
-  o.left_out_failures = left_out_failures<Setup>(c);
-  const std::size_t before = train.size();
-  train = data::without_failures(d, std::move(train), o.left_out_failures);
+  o.left_out_failures = left_out_failures(c, d);
+  const auto [train, validation] = data::training_ids(set, o);
   o.checkpoint = c.text("out") + ".checkpoint";
   auto net = std::make_unique<typename Setup::Net>();
   if (std::filesystem::exists(o.checkpoint)) std::cout << "resuming from " << o.checkpoint.string() << "\n";
   std::cout << "training " << Setup::Net::Arch::name << " (" << Setup::Net::parameter_count << " parameters) on "
             << train.size() << " motions"
-            << (o.train_terrains ? " of the first " + std::to_string(*o.train_terrains) + " training terrains" : "")
-            << (o.left_out_failures.empty() ? std::string()
-                                            : " (" + std::to_string(before - train.size()) + " that failed " +
-                                                  data::failure_list<Setup>(o.left_out_failures) + " left out)")
-            << ", validating on "
-            << data::without_failures(d, set.split(data::Split::validation), o.left_out_failures).size() << "\n";
+            << (o.train_terrains ? " of the first " + std::to_string(*o.train_terrains) + " training terrains" : "");
+  if (!o.left_out_failures.empty()) {
+    auto all = o;
+    all.left_out_failures.clear();
+    std::cout << " (" << data::training_ids(set, all).first.size() - train.size() << " that failed "
+              << data::failure_list(d, o.left_out_failures) << " left out)";
+  }
+  std::cout << ", validating on " << validation.size() << "\n";
   std::unique_ptr<ProgressBar> bar;
   int epoch = 0;
   std::size_t previous = 0;
@@ -182,7 +182,7 @@ int train_with(const Command& c, const data::Dataset& d) {
                                           {"threads", std::to_string(o.threads)},
                                           {"lmp_version", std::string(version_string)}};
   if (o.train_terrains) meta["train_terrains"] = std::to_string(*o.train_terrains);
-  if (!o.left_out_failures.empty()) meta["left_out_failures"] = data::failure_list<Setup>(o.left_out_failures);
+  if (!o.left_out_failures.empty()) meta["left_out_failures"] = data::failure_list(d, o.left_out_failures);
   nn::save_weights(*net, c.text("out"), meta);
   std::filesystem::remove(o.checkpoint);  // the model holds what it was for
   std::cout << "wrote " << c.text("out") << ": epoch " << best->epoch << " of " << reports.size()
@@ -206,8 +206,9 @@ int eval_with(const Command& c, const data::Dataset& d, const std::vector<std::s
   if (found == data::split_names.end()) c.fail("--split must be train, validation or evaluation, got '" + split_name + "'");
   const auto all = set.split(data::Split(found - data::split_names.begin()));
   if (all.empty()) c.fail("the dataset has no " + split_name + " terrains");
-  const auto reasons = left_out_failures<Setup>(c);
+  const auto reasons = left_out_failures(c, d);
   const auto ids = data::without_failures(d, all, reasons);
+  if (ids.empty()) c.fail("--leave-out leaves none of the " + split_name + " motions");
   const auto succeeded = std::ranges::count_if(ids, [&](std::size_t i) { return d.motions[i].success; });
   if (succeeded == 0 || std::size_t(succeeded) == ids.size()) {
     c.fail("the " + split_name + " motions" + (reasons.empty() ? "" : " that --leave-out leaves") + " are all " +
@@ -312,7 +313,7 @@ int eval_with(const Command& c, const data::Dataset& d, const std::vector<std::s
                                     {"auc", both ? nlohmann::json(roc_auc(family_scores, family_labels)) : nlohmann::json(nullptr)}};
     }
   }
-  if (!reasons.empty()) report["left_out"] = left_out_counts<Setup>(d, all, reasons);
+  if (!reasons.empty()) report["left_out"] = left_out_counts(d, all, reasons);
   report["arithmetic"] = precision;  // ("precision" is the classifier's, at tau)
   report["ensemble"] = nets.size();
   if (!reduced.empty()) {

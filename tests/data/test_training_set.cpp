@@ -295,8 +295,9 @@ TEST_CASE("training set: without_failures leaves out the records that failed for
   CHECK(lmp::data::without_failures(d, ids, std::vector<int>{5}) == std::vector<std::size_t>{0, 2, 4, 5, 7});
   CHECK(lmp::data::without_failures(d, ids, std::vector<int>{2, 5}) == std::vector<std::size_t>{0, 4, 5});
   CHECK(lmp::data::without_failures(d, ids, std::vector<int>{}) == ids);
-  CHECK(lmp::data::failure_list<lmp::RoverSetup>(std::vector<int>{2, 5}) == "stuck,off_map");
-  CHECK(lmp::data::failure_list<lmp::RoverSetup>(std::vector<int>{}) == "none");
+  CHECK(lmp::data::failure_list(d, std::vector<int>{2, 5}) == "stuck,off_map");
+  CHECK(lmp::data::failure_list(d, std::vector<int>{}) == "none");
+  CHECK_THROWS_WITH_AS((void)lmp::data::failure_list(d, std::vector<int>{6}), "training: 6 is not a failure reason of the dataset", lmp::Error);
 }
 
 TEST_CASE("training set: fit() without off_map failures trains on the rest, and its checkpoint says so") {
@@ -317,8 +318,17 @@ TEST_CASE("training set: fit() without off_map failures trains on the rest, and 
   o.epochs = 1, o.batch = 16, o.threads = 2, o.left_out_failures = {5}, o.checkpoint = dir / "model.checkpoint";
   std::size_t total = 0;
   auto net = std::make_unique<lmp::RoverSetup::Net>();
-  (void)lmp::data::fit<lmp::RoverSetup>(*net, set, o, [&](std::size_t, std::size_t t) { total = t; }, [](const auto&) {});
+  const auto reports =
+      lmp::data::fit<lmp::RoverSetup>(*net, set, o, [&](std::size_t, std::size_t t) { total = t; }, [](const auto&) {});
   CHECK(total == 2 * kept);  // with the mirrored copies
+  // Validated without them too: the epoch's validation loss is the network's on the rest.
+  std::vector<std::size_t> validation;
+  for (const std::size_t i : set.split(lmp::data::Split::validation)) {
+    if (d.motions[i].failure != 5) validation.push_back(i);
+  }
+  REQUIRE(reports.size() == 1);
+  CHECK(reports[0].validation_loss == doctest::Approx(lmp::data::score<lmp::RoverSetup>(*net, set, validation, 1).first).epsilon(1e-6));
+  CHECK(reports[0].validation_loss != doctest::Approx(lmp::data::score<lmp::RoverSetup>(*net, set, set.split(lmp::data::Split::validation), 1).first).epsilon(1e-3));
   const auto saved = lmp::data::read_checkpoint(o.checkpoint);
   CHECK(saved.options.at("left_out_failures") == "off_map");
   CHECK(saved.options.at("training_motions") == std::to_string(2 * kept));
@@ -328,7 +338,10 @@ TEST_CASE("training set: fit() without off_map failures trains on the rest, and 
                        doctest::Contains("with left_out_failures off_map, this one has none"), lmp::Error);
   o.left_out_failures = {0};  // "none" is success, not a reason
   CHECK_THROWS_WITH_AS((void)lmp::data::fit<lmp::RoverSetup>(*net, set, o, [](auto, auto) {}, [](const auto&) {}),
-                       "training: 0 is not a failure reason of rover motions", lmp::Error);
+                       "training: 0 is not a failure reason of the dataset", lmp::Error);
+  o.left_out_failures = {2, 5};  // every failure: before any epoch, not after one
+  CHECK_THROWS_WITH_AS((void)lmp::data::training_ids(set, o),
+                       "training: the validation motions (stuck,off_map left out) are all successes: their AUC needs both", lmp::Error);
 }
 
 TEST_CASE("training set: fit() on the first training terrain trains on its motions, and its checkpoint says so") {

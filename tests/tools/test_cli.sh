@@ -800,9 +800,11 @@ assert all(a[k] == b[k] for k in ("motions", "auc", "ece", "loss", "calibration"
 PY
 expect_error "eval: leaving out every failure" "the evaluation motions that --leave-out leaves are all successes: an AUC needs both" \
   "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --leave-out contact --out "$dir/r.json"
-expect_error "eval: an unknown failure reason" "--leave-out: 'bogus' is not a reason why diffdrive motions fail (contact, stuck, flipped, timeout or off_map)" \
+expect_error "eval: an unknown failure reason" "--leave-out: 'bogus' is not a reason why the dataset's diffdrive motions fail (contact, stuck, flipped, timeout or off_map)" \
   "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --leave-out off_map,bogus --out "$dir/r.json"
-expect_error "train: success is not a failure reason" "--leave-out: 'none' is not a reason why diffdrive motions fail" \
+expect_error "train: leaving out every failure" "training: the validation motions (contact left out) are all successes: their AUC needs both" \
+  train --leave-out contact --out "$dir/m3.safetensors"
+expect_error "train: success is not a failure reason" "--leave-out: 'none' is not a reason why the dataset's diffdrive motions fail" \
   train --leave-out none --out "$dir/m3.safetensors"
 # bfloat16 convolutions through lmp eval (the figures part checks the shipped rover model's).
 expect_success "eval in bf16" "$lmp" eval --weights "$dir/m1.safetensors" --data "$dir/ds1" --precision bf16 --out "$dir/m1-bf16.json"

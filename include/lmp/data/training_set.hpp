@@ -240,12 +240,15 @@ inline std::vector<std::size_t> first_terrains(const Dataset& d, std::vector<std
   return ids;
 }
 
-/// Failure numbers by the setup's names, "a,b" ("none" for no number), as weight files and
-/// checkpoints record them.
-template <RobotSetup Setup>
-std::string failure_list(std::span<const int> reasons) {
+/// Failure numbers by the dataset's names, "a,b" ("none" for no number), as weight files and
+/// checkpoints record them. \throws lmp::Error for 0 (success) or a number the dataset does not name.
+inline std::string failure_list(const Dataset& d, std::span<const int> reasons) {
+  const auto& names = d.manifest.failure_reasons;
   std::string text;
-  for (const int r : reasons) text += (text.empty() ? "" : ",") + std::string(Setup::failure_names[std::size_t(r)]);
+  for (const int r : reasons) {
+    if (r < 1 || std::size_t(r) >= names.size()) throw Error("training: " + std::to_string(r) + " is not a failure reason of the dataset");
+    text += (text.empty() ? "" : ",") + names[std::size_t(r)];
+  }
   return text.empty() ? "none" : text;
 }
 
@@ -256,6 +259,27 @@ std::string failure_list(std::span<const int> reasons) {
 inline std::vector<std::size_t> without_failures(const Dataset& d, std::vector<std::size_t> ids, std::span<const int> reasons) {
   std::erase_if(ids, [&](std::size_t i) { return std::ranges::find(reasons, d.motions[i].failure) != reasons.end(); });
   return ids;
+}
+
+/// The records fit() trains and validates on (before the mirrored copies): those of the train
+/// and validation terrains less the left-out failures, of the first `train_terrains` training
+/// terrains. \throws lmp::Error if either is empty, or the validation motions have one outcome
+/// only (their AUC needs both).
+template <RobotSetup Setup>
+std::pair<std::vector<std::size_t>, std::vector<std::size_t>> training_ids(const TrainingSet<Setup>& set, const FitOptions& o) {
+  const Dataset& d = set.dataset();
+  const std::string left_out =
+      o.left_out_failures.empty() ? "" : " (" + failure_list(d, o.left_out_failures) + " left out)";
+  auto train = without_failures(d, set.split(Split::train), o.left_out_failures);
+  const auto validation = without_failures(d, set.split(Split::validation), o.left_out_failures);
+  if (train.empty() || validation.empty()) throw Error("training: the dataset needs train and validation motions" + left_out);
+  const auto succeeded = std::ranges::count_if(validation, [&](std::size_t i) { return d.motions[i].success; });
+  if (succeeded == 0 || std::size_t(succeeded) == validation.size()) {
+    throw Error("training: the validation motions" + left_out + " are all " + (succeeded == 0 ? "failures" : "successes") +
+                ": their AUC needs both");
+  }
+  if (o.train_terrains) train = first_terrains(d, std::move(train), *o.train_terrains);
+  return {std::move(train), validation};
 }
 
 /// Trains `net` from He initialisation on the training terrains with Adam, shuffling every
@@ -278,15 +302,7 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
   if (!(regression_weight >= 0) || !std::isfinite(regression_weight)) {
     throw Error("training: the regression weight must be finite and not negative");
   }
-  for (const int reason : o.left_out_failures) {
-    if (reason < 1 || std::size_t(reason) >= std::size(Setup::failure_names)) {
-      throw Error("training: " + std::to_string(reason) + " is not a failure reason of " + std::string(Setup::name) + " motions");
-    }
-  }
-  auto train = without_failures(set.dataset(), set.split(Split::train), o.left_out_failures);
-  const auto validation = without_failures(set.dataset(), set.split(Split::validation), o.left_out_failures);
-  if (train.empty() || validation.empty()) throw Error("training: the dataset needs train and validation terrains");
-  if (o.train_terrains) train = first_terrains(set.dataset(), std::move(train), *o.train_terrains);
+  auto [train, validation] = training_ids(set, o);
 
   nn::initialise(net, o.seed);
   if constexpr (requires { Setup::training_motion_scale; }) {  // inputs of order 1 train better
@@ -327,7 +343,7 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
       {"regression_weight", exact(regression_weight)}, {"training_motions", std::to_string(train.size())},
       {"motions_hash", motions_hash(set.dataset())}, {"learning_rate_decay", exact(o.learning_rate_decay)},
       {"train_terrains", o.train_terrains ? std::to_string(*o.train_terrains) : "all"},
-      {"left_out_failures", failure_list<Setup>(o.left_out_failures)}};
+      {"left_out_failures", failure_list(set.dataset(), o.left_out_failures)}};
   if (!o.checkpoint.empty() && std::filesystem::exists(o.checkpoint)) {
     TrainingCheckpoint saved;
     try {
