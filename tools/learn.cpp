@@ -134,7 +134,8 @@ int train_with(const Command& c, const data::Dataset& d) {
     o.train_terrains = std::size_t(asked);
   }
   o.left_out_failures = left_out_failures(c, d);
-  const auto [train, validation] = data::training_ids(set, o);
+  const auto ids = data::training_ids(set, o);
+  const auto& train = ids.first;
   o.checkpoint = c.text("out") + ".checkpoint";
   auto net = std::make_unique<typename Setup::Net>();
   if (std::filesystem::exists(o.checkpoint)) std::cout << "resuming from " << o.checkpoint.string() << "\n";
@@ -147,7 +148,7 @@ int train_with(const Command& c, const data::Dataset& d) {
     std::cout << " (" << data::training_ids(set, all).first.size() - train.size() << " that failed "
               << data::failure_list(d, o.left_out_failures) << " left out)";
   }
-  std::cout << ", validating on " << validation.size() << "\n";
+  std::cout << ", validating on " << ids.second.size() << "\n";
   std::unique_ptr<ProgressBar> bar;
   int epoch = 0;
   std::size_t previous = 0;

@@ -302,7 +302,9 @@ std::vector<EpochReport> fit(typename Setup::Net& net, const TrainingSet<Setup>&
   if (!(regression_weight >= 0) || !std::isfinite(regression_weight)) {
     throw Error("training: the regression weight must be finite and not negative");
   }
-  auto [train, validation] = training_ids(set, o);
+  auto selected = training_ids(set, o);  // not a structured binding: the shuffle captures it (clang 14)
+  auto& train = selected.first;
+  const auto& validation = selected.second;
 
   nn::initialise(net, o.seed);
   if constexpr (requires { Setup::training_motion_scale; }) {  // inputs of order 1 train better
