@@ -210,10 +210,9 @@ int eval_with(const Command& c, const data::Dataset& d, const std::vector<std::s
   const auto reasons = left_out_failures(c, d);
   const auto ids = data::without_failures(d, all, reasons);
   if (ids.empty()) c.fail("--leave-out leaves none of the " + split_name + " motions");
-  const auto succeeded = std::ranges::count_if(ids, [&](std::size_t i) { return d.motions[i].success; });
-  if (succeeded == 0 || std::size_t(succeeded) == ids.size()) {
-    c.fail("the " + split_name + " motions" + (reasons.empty() ? "" : " that --leave-out leaves") + " are all " +
-           (succeeded == 0 ? "failures" : "successes") + ": an AUC needs both");
+  if (const char* same = data::one_outcome(d, ids)) {
+    c.fail("the " + split_name + " motions" + (reasons.empty() ? "" : " that --leave-out leaves") + " are all " + same +
+           ": an AUC needs both");
   }
   const double tau = c.is_set("tau") ? c.real("tau") : Setup::tau;
   if (!(tau > 0 && tau < 1)) c.fail("--tau must lie in (0, 1), got " + c.text("tau"));

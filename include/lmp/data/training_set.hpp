@@ -134,7 +134,7 @@ struct FitOptions {
   /// all), e.g. to measure how the model grows with its data.
   std::optional<std::size_t> train_terrains{};
   /// Train and validate without the motions that failed for these reasons (failure numbers of
-  /// the setup's failure_names; see without_failures).
+  /// the dataset's failure_reasons; see without_failures).
   std::vector<int> left_out_failures{};
   /// Where to save a TrainingCheckpoint after every epoch (none if empty); if the file exists,
   /// training resumes from it, and gives what the uninterrupted run would have given.
@@ -261,6 +261,12 @@ inline std::vector<std::size_t> without_failures(const Dataset& d, std::vector<s
   return ids;
 }
 
+/// "failures" or "successes" if records `ids` all are, else nullptr: an AUC needs both.
+inline const char* one_outcome(const Dataset& d, std::span<const std::size_t> ids) {
+  const auto succeeded = std::size_t(std::ranges::count_if(ids, [&](std::size_t i) { return d.motions[i].success; }));
+  return succeeded == 0 ? "failures" : succeeded == ids.size() ? "successes" : nullptr;
+}
+
 /// The records fit() trains and validates on (before the mirrored copies): those of the train
 /// and validation terrains less the left-out failures, of the first `train_terrains` training
 /// terrains. \throws lmp::Error if either is empty, or the validation motions have one outcome
@@ -273,10 +279,8 @@ std::pair<std::vector<std::size_t>, std::vector<std::size_t>> training_ids(const
   auto train = without_failures(d, set.split(Split::train), o.left_out_failures);
   const auto validation = without_failures(d, set.split(Split::validation), o.left_out_failures);
   if (train.empty() || validation.empty()) throw Error("training: the dataset needs train and validation motions" + left_out);
-  const auto succeeded = std::ranges::count_if(validation, [&](std::size_t i) { return d.motions[i].success; });
-  if (succeeded == 0 || std::size_t(succeeded) == validation.size()) {
-    throw Error("training: the validation motions" + left_out + " are all " + (succeeded == 0 ? "failures" : "successes") +
-                ": their AUC needs both");
+  if (const char* all = one_outcome(d, validation)) {
+    throw Error("training: the validation motions" + left_out + " are all " + all + ": their AUC needs both");
   }
   if (o.train_terrains) train = first_terrains(d, std::move(train), *o.train_terrains);
   return {std::move(train), validation};
