@@ -418,7 +418,9 @@ void lmp_rrt_star_rovernet(benchmark::State& state) {
 }
 
 // The SE(2) rover as it plans for real: the shipped RoverNet, its tau (0.5), rewires that
-// re-estimate children, on the held-out map maps/holes-10m.png; the trunk in float or bfloat16.
+// re-estimate children, on the held-out map maps/holes-10m.png; the trunk in float or bfloat16;
+// RRT*'s shrinking radius (min_radius 0) or the setup's rewiring within the whole range (the
+// second argument, in cm).
 template <class Net>
 void lmp_rrt_star_rovernet_se2(benchmark::State& state) {
   using Setup = lmp::RoverSe2Setup;
@@ -435,7 +437,10 @@ void lmp_rrt_star_rovernet_se2(benchmark::State& state) {
     const std::size_t heap0 = heap_in_use;
     lmp::RrtStar<Setup::Space, lmp::CnnModel<Net, lmp::PoseTargets>, lmp::SurvivalRisk> planner(
         space, lmp::CnnModel<Net, lmp::PoseTargets>(net, map, Setup::geometry), {},
-        {.range = Setup::range, .tau = Setup::tau, .budget = {.max_iterations = std::size_t(state.range(0))}});
+        {.range = Setup::range,
+         .tau = Setup::tau,
+         .min_radius = double(state.range(1)) / 100,
+         .budget = {.max_iterations = std::size_t(state.range(0))}});
     const double cpu0 = lmp::thread_cpu_seconds();
     const auto plan = planner.solve({1, 1, 0}, {{9, 9, 0}, Setup::goal_tolerance});
     const double cpu = lmp::thread_cpu_seconds() - cpu0;
@@ -495,6 +500,15 @@ BENCHMARK_TEMPLATE(ompl_sst, BusyDoorRoom<100>)->Iterations(1)->Unit(benchmark::
 #endif
 BENCHMARK(lmp_rrt_star_rovernet)->Arg(10'500)->Iterations(1)->Unit(benchmark::kMillisecond);
 using RoverNet = lmp::RoverSe2Setup::Net;
-BENCHMARK_TEMPLATE(lmp_rrt_star_rovernet_se2, RoverNet)->Arg(20'000)->Iterations(1)->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(lmp_rrt_star_rovernet_se2, lmp::nn::Bf16Net<RoverNet>)->Arg(20'000)->Iterations(1)->Unit(benchmark::kMillisecond);
+constexpr long whole_range = long(lmp::RoverSe2Setup::min_radius * 100 + 0.5);
+BENCHMARK_TEMPLATE(lmp_rrt_star_rovernet_se2, RoverNet)
+    ->Args({20'000, 0})
+    ->Args({20'000, whole_range})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(lmp_rrt_star_rovernet_se2, lmp::nn::Bf16Net<RoverNet>)
+    ->Args({20'000, 0})
+    ->Args({20'000, whole_range})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(lmp_sst_diffdrivenet)->Iterations(1)->Unit(benchmark::kMillisecond);

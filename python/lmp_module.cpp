@@ -206,7 +206,7 @@ py::dict plan(const Network& network, std::shared_ptr<const lmp::Heightmap> map,
     const auto model = lmp::rover_model<Setup>(network.get<typename Setup::Net>(), map, start[2]);
     lmp::RrtStar<typename Setup::Space, typename Setup::Model, lmp::RiskAndDuration> planner(
         typename Setup::Space(lmp::rover_planning_box(*map)), model, {duration_weight},
-        {.range = Setup::range, .tau = Setup::tau, .seed = seed, .budget = budget});
+        {.range = Setup::range, .tau = Setup::tau, .min_radius = Setup::min_radius, .seed = seed, .budget = budget});
     const auto result = [&] {
       py::gil_scoped_release release;
       return planner.solve(lmp::rover_state<State>({start[0], start[1], start[2]}),

@@ -59,6 +59,8 @@ nlohmann::json parameters_of(const Command& c, const Budget& budget) {
   p.update(budget_json(budget));
   if (c.is_set("steering")) p["steering"] = c.text("steering");  // only then: older runs resume
   if (const double w = duration_weight_of(c); w > 0) p["duration_weight"] = w;  // likewise
+  // Runs from before the radius floor planned with RRT*'s shrinking radius: they resume with 0.
+  if (const double r = min_radius_of(c, RoverSetup::range); r > 0) p["min_radius"] = r;
   return p;
 }
 
@@ -78,6 +80,10 @@ nlohmann::json checked_parameters(nlohmann::json p, const std::string& where) {
        "a count of pairs");
   need("baseline_parameters", p.contains("baseline_parameters") && (p["baseline_parameters"].is_null() || p["baseline_parameters"].is_string()),
        "null or a file name");
+  if (p.contains("min_radius")) {
+    need("min_radius", p["min_radius"].is_number() && p["min_radius"].get<double>() > 0 && std::isfinite(p["min_radius"].get<double>()),
+         "a positive number (absent: 0)");
+  }
   if (p.contains("duration_weight")) {
     need("duration_weight", p["duration_weight"].is_number() && p["duration_weight"].get<double>() > 0 &&
                                 p["duration_weight"].get<double>() <= RiskAndDuration::max_per_second, "a positive number up to 1e6 (absent: 0)");
@@ -106,10 +112,11 @@ experiment::Mask read_mask(const Command& c, const Heightmap& map) {
 template <class Space, class Model>
 experiment::PathTrial plan_and_run(const Model& model, const Heightmap& map, sim::RoverSimulator& simulator,
                                    const Eigen::Vector2d& start, const Eigen::Vector2d& goal, double heading,
-                                   const Budget& budget, const RiskAndDuration& cost, std::uint64_t seed, Rng noise) {
+                                   const Budget& budget, const RiskAndDuration& cost, double min_radius, std::uint64_t seed,
+                                   Rng noise) {
   using State = typename Space::State;
   RrtStar<Space, Model, RiskAndDuration> planner(Space(rover_planning_box(map)), model, cost,
-      {.range = RoverSetup::range, .tau = RoverSetup::tau, .seed = seed, .budget = budget});
+      {.range = RoverSetup::range, .tau = RoverSetup::tau, .min_radius = min_radius, .seed = seed, .budget = budget});
   const auto plan = planner.solve(rover_state<State>({start.x(), start.y(), heading}),
                                   {rover_state<State>({goal.x(), goal.y(), 0}), RoverSetup::goal_tolerance});
   return experiment::path_trial(plan, [&](const auto& p) {
@@ -325,6 +332,7 @@ Command experiment_command() {
               "rover-se2 along the line; e.g. the fixed-heading plans driven as rover-se2 drives)")
       .required("out", "DIR", "directory for experiment.json, the pictures and the finished pairs (DIR/pairs)");
   duration_weight_option(c);
+  min_radius_option(c);
   spawn_tilt_option(c);
   budget_options(c, "per pair");
   return c;
@@ -373,7 +381,8 @@ int run_experiment(const Command& c) {
   }
   ProgressBar bar("pairs", todo.size());
   const bool se2 = c.text("setup") == RoverSe2Setup::name;
-  const RiskAndDuration cost{duration_weight_of(c)};  // the same for both models
+  const RiskAndDuration cost{duration_weight_of(c)};  // the same for both models, as is the radius
+  const double min_radius = min_radius_of(c, RoverSetup::range);
   sim::RoverParameters rover = rover_parameters(c.text("setup"));
   if (c.is_set("steering")) {
     rover.steering = c.text("steering") == "along-line" ? sim::RoverSteering::along_line : sim::RoverSteering::towards_target;
@@ -387,12 +396,13 @@ int run_experiment(const Command& c) {
                  experiment::PairResult result{start, goal, {}};
                  const auto cnn = [&]<class S>(S) {
                    return plan_and_run<typename S::Space>(rover_model<S>(net, map, heading), *map, *simulator, start, goal,
-                                                          heading, budget, cost, seed + i, noise);
+                                                          heading, budget, cost, min_radius, seed + i, noise);
                  };
                  result.trials["cnn"] = se2 ? cnn(RoverSe2Setup{}) : cnn(RoverSetup{});
                  if (baseline) {
                    result.trials["geometric"] = plan_and_run<Setup::Space>(GeometricModel(traversability, *baseline, heading),
-                                                                           *map, *simulator, start, goal, heading, budget, cost, seed + i, noise);
+                                                                           *map, *simulator, start, goal, heading, budget, cost,
+                                                                           min_radius, seed + i, noise);
                  }
                  store.save(i, result, sim::failure_names);
                },
@@ -551,7 +561,8 @@ nlohmann::json side_report(const ModelTrials& m, std::span<const experiment::Pat
   nlohmann::json j{{"experiment", m.dir.string()}, {"model", m.model}, {"setup", m.parameters["setup"]}, {"solved", solved},
                    {"executed_success_rate", per_solved(double(succeeded))}, {"mean_predicted_path_success", per_solved(predicted)}};
   // What this side planned with, so that the file says what was compared.
-  for (const char* key : {"weights", "planning_seconds", "planning_iterations", "planning_clock", "steering", "duration_weight"}) {
+  for (const char* key :
+       {"weights", "planning_seconds", "planning_iterations", "planning_clock", "steering", "duration_weight", "min_radius"}) {
     if (m.parameters.contains(key)) j[key] = m.parameters[key];
   }
   if (m.model == "geometric") j["baseline_parameters"] = m.parameters["baseline_parameters"];

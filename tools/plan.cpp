@@ -56,6 +56,7 @@ int finish(const Command& c, const Heightmap& map, const Query& q, const PlanT& 
   j["planner"] = c.is_set("planner") ? c.text("planner") : (c.text("setup") == "diffdrive" ? "sst" : "rrtstar");
   j["map"] = c.text("map");
   j["tau"] = q.tau;
+  if (j["planner"] == "rrtstar") j["min_radius"] = min_radius_of(c, c.positive("range"));
   if (const double w = duration_weight_of(c); w > 0) j["duration_weight"] = w;  // else the survival risk alone
   j["seed"] = q.seed;
   j["start"] = {q.start.x, q.start.y, q.start.theta};
@@ -100,6 +101,7 @@ std::shared_ptr<const Net> load_network(const Command& c) {
 template <class Setup>
 int plan_rover(const Command& c, std::shared_ptr<const Heightmap> map, const Query& q) {
   const double range = c.positive("range");
+  const double min_radius = min_radius_of(c, range);
   const auto net = load_network<typename Setup::Net>(c);
   const typename Setup::Model model = rover_model<Setup>(net, map, q.start.theta);
   const Box<double, 2> inside = rover_planning_box(*map);
@@ -117,13 +119,14 @@ int plan_rover(const Command& c, std::shared_ptr<const Heightmap> map, const Que
   const std::string planner = c.is_set("planner") ? c.text("planner") : "rrtstar";
   const RiskAndDuration cost{duration_weight_of(c)};
   if (planner == "rrt") {
+    if (c.is_set("min-radius")) c.fail("--min-radius is RRT*'s rewiring radius: RRT does not rewire");
     Rrt<typename Setup::Space, typename Setup::Model, RiskAndDuration> rrt(
         space, model, cost, {.range = range, .tau = q.tau, .seed = q.seed, .budget = q.budget});
     return finish(c, *map, q, rrt.solve(start, goal), rrt, pose);
   }
   if (planner == "rrtstar") {
     RrtStar<typename Setup::Space, typename Setup::Model, RiskAndDuration> rrt_star(
-        space, model, cost, {.range = range, .tau = q.tau, .seed = q.seed, .budget = q.budget});
+        space, model, cost, {.range = range, .tau = q.tau, .min_radius = min_radius, .seed = q.seed, .budget = q.budget});
     return finish(c, *map, q, rrt_star.solve(start, goal), rrt_star, pose);
   }
   c.fail("--planner " + planner + " does not plan for the rover: use rrt or rrtstar (sst needs --setup diffdrive)");
@@ -135,6 +138,7 @@ int plan_diffdrive(const Command& c, std::shared_ptr<const Heightmap> map, const
     c.fail("--planner " + c.text("planner") + " does not plan for the differential drive: use sst");
   }
   if (c.is_set("duration-weight")) c.fail("--duration-weight is for the rover's planners: the differential drive's SST counts edges");
+  if (c.is_set("min-radius")) c.fail("--min-radius is the rover's RRT* rewiring radius: the differential drive plans with SST");
   const Setup::Model model(load_network<Setup::Net>(c), map, Setup::geometry);
   const Setup::System system(Setup::Space(Box<double, 2>(map->origin(), map->origin() + map->extent()), Setup::heading_weight));
   Goal<Pose2<double>> goal{q.goal, q.tolerance};
@@ -170,6 +174,7 @@ Command plan_command() {
       .option("picture", "PLAN.png", "picture to write");
   budget_options(c, "of the plan");
   duration_weight_option(c);
+  min_radius_option(c);
   return c;
 }
 

@@ -134,6 +134,20 @@ inline double duration_weight_of(const Command& c) {
   return w;
 }
 
+inline void min_radius_option(Command& c) {
+  c.option("min-radius", "M", "rover, RRT*: the rewiring radius never shrinks below M metres (default: the range,\n"
+                              "rewiring within every motion the model estimates; 0: RRT*'s shrinking radius,\n"
+                              "under which the tree stops growing once the radius falls below the 0.15 m\n"
+                              "shortest motion)");
+}
+/// --min-radius, or the rover setups' own: the whole `range`.
+inline double min_radius_of(const Command& c, double range) {
+  if (!c.is_set("min-radius")) return range;
+  const double r = c.real("min-radius");
+  if (!(r >= 0)) c.fail("--min-radius must be 0 or more metres, got " + c.text("min-radius"));
+  return r;
+}
+
 inline Heightmap read_map(const Command& c) {
   return read_heightmap(c.text("map"), {.resolution = c.positive("resolution"), .height_scale = c.positive("height-scale")});
 }

@@ -42,7 +42,11 @@ int main(int argc, char** argv) try {
       lmp::generate_terrain({.family = lmp::TerrainFamily::bumps, .size = 10, .cells = 500, .max_height = 0.1, .seed = 3}));
   const Setup::Model model(net, map, Setup::geometry, {.heading = 0.0});
   Planner planner(Setup::Space(lmp::Box<double, 2>({0.5, 0.5}, {9.5, 9.5})), model, {},
-                  {.range = Setup::range, .tau = Setup::tau, .seed = 1, .budget = {.max_iterations = iterations, .max_wall_seconds = seconds}});
+                  {.range = Setup::range,
+                   .tau = Setup::tau,
+                   .min_radius = Setup::min_radius,
+                   .seed = 1,
+                   .budget = {.max_iterations = iterations, .max_wall_seconds = seconds}});
   const auto plan = planner.solve({1, 1}, {{8, 8}, Setup::goal_tolerance});
   const auto& s = plan.stats;
   std::printf("%zu iterations, %zu nodes, %zu features and %zu head calls, %zu edges out of range\n", s.iterations,

@@ -57,10 +57,12 @@ void check_costs_from_scratch(const Planner& planner, const lmp::TravelHeadingSp
 TEST_CASE("rrt* arrival headings: every heading is the direction of travel and every cost matches a fresh estimate") {
   const lmp::TravelHeadingSpace<> space(lmp::Box<double, 2>({0, 0}, {4, 4}));
   const Pose2<double> start{0.5, 0.5, 0.3};
-  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+  // min_radius 0.5: the rover setups' rewiring within the whole range, far more rewires
+  for (const auto& [seed, min_radius] : {std::pair{1u, 0.0}, {2u, 0.0}, {3u, 0.0}, {4u, 0.5}}) {
     CAPTURE(seed);
+    CAPTURE(min_radius);
     lmp::RrtStar<lmp::TravelHeadingSpace<>, TurningModel, lmp::SurvivalRisk> planner(
-        space, {}, {}, {.range = 0.5, .tau = 0.3, .seed = seed, .budget = {.max_iterations = 1500}});
+        space, {}, {}, {.range = 0.5, .tau = 0.3, .min_radius = min_radius, .seed = seed, .budget = {.max_iterations = 1500}});
     const auto plan = planner.solve(start, {{3.5, 3.5, 0}, 0.3});
     REQUIRE(plan.solved);
     check_costs_from_scratch(planner, space, start, 0.3);

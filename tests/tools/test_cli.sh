@@ -171,6 +171,25 @@ for e in two["edges"]:
     assert abs(e["cost"] - expected) < 1e-9 * expected, (e, expected)
 assert abs(two["cost"] - sum(e["cost"] for e in two["edges"])) < 1e-9 * two["cost"]
 PY
+# --min-radius M: RRT* rewires within at least M (default: the whole range), recorded in the plan.
+# RRT*'s own radius, 10 (log n / n)^(1/2), falls below the range at about 4,000 nodes.
+expect_success "plan rover, min radius 0.45 (the range)" plan_rover --seed 5 --min-radius 0.45 --out "$dir/r45.json"
+expect_success "plan rover, min radius 0 (RRT*'s shrinking radius), 6000 iterations" plan_rover --seed 5 --min-radius 0 \
+  --iterations 6000 --out "$dir/r0-6k.json"
+expect_success "plan rover, 6000 iterations" plan_rover --seed 5 --iterations 6000 --out "$dir/r45-6k.json"
+"$lmp_python" - "$dir/first.json" "$dir/r45.json" "$dir/r0-6k.json" "$dir/r45-6k.json" <<'PY' && ok || bad "--min-radius: the range is the default; 0 rewires within fewer neighbours past 4,000 nodes, to another tree"
+import json, sys
+plain, whole, zero6, whole6 = (json.load(open(f)) for f in sys.argv[1:])
+for d in (plain, whole, zero6, whole6):
+    for k in ("seconds", "first_solution_seconds", "cost_trace"):
+        d["stats"].pop(k)
+assert plain["min_radius"] == 0.45 and plain == whole
+assert zero6["min_radius"] == 0 and whole6["min_radius"] == 0.45 and whole6["stats"]["tree_size"] > 4500
+assert zero6["stats"]["estimate_calls"] < whole6["stats"]["estimate_calls"]
+PY
+expect_error "plan: negative min radius" "--min-radius must be 0 or more metres, got -1" plan_rover --min-radius -1
+expect_error "plan: NaN min radius" "option '--min-radius' needs a finite number, got 'nan'" plan_rover --min-radius nan
+expect_error "plan: min radius for RRT" "--min-radius is RRT*'s rewiring radius: RRT does not rewire" plan_rover --planner rrt --min-radius 0.3
 expect_error "plan: negative duration weight" "--duration-weight must be in [0, 1000000], got -1" plan_rover --duration-weight -1
 expect_error "plan: NaN duration weight" "needs a finite number" plan_rover --duration-weight nan
 expect_success "terrain flat.npy" "$lmp" terrain --family bumps --size 1 --cells 160 --max-height 0.02 --out "$dir/flat.npy"
@@ -181,6 +200,9 @@ expect_success "plan diffdrive" "$lmp" plan --setup diffdrive --map "$dir/flat.n
 expect_error "plan: duration weight for the diffdrive" "--duration-weight is for the rover's planners" "$lmp" plan --setup diffdrive \
   --map "$dir/flat.npy" --resolution 0.00625 --weights "$dir/dd.safetensors" --start 0.3,0.3,0 --goal 0.6,0.4 --iterations 10 \
   --duration-weight 1 --out "$dir/dd-dw.json"
+expect_error "plan: min radius for the diffdrive" "--min-radius is the rover's RRT* rewiring radius: the differential drive plans with SST" \
+  "$lmp" plan --setup diffdrive --map "$dir/flat.npy" --resolution 0.00625 --weights "$dir/dd.safetensors" --start 0.3,0.3,0 \
+  --goal 0.6,0.4 --iterations 10 --min-radius 1 --out "$dir/dd-r.json"
 cp "$dir/plan.json" "$dir/keep.json"
 expect_error "plan: unknown setup" "--setup must be rover, rover-se2 or diffdrive" plan_rover --setup tank
 expect_error "plan: tau 0" "--tau must lie in (0, 1)" plan_rover --tau 0
@@ -431,6 +453,14 @@ expect_success "experiment paths, duration weight 1" experiment --duration-weigh
 expect_error "experiment: a weighted experiment resumed without its weight" '"duration_weight": 1.0 there, none here' experiment --out "$dir/exp-dw"
 expect_error "experiment: negative duration weight" "--duration-weight must be in [0, 1000000], got -2" experiment --duration-weight -2 --out "$dir/exp-dw2"
 expect_error "experiment: huge duration weight" "--duration-weight must be in [0, 1000000], got 1e307" experiment --duration-weight 1e307 --out "$dir/exp-dw2"
+# The rewiring radius is part of the experiment: the range by default (recorded); runs from
+# before the floor (none recorded) resume with --min-radius 0.
+expect_success "experiment paths, min radius 0.45: the same experiment" experiment --min-radius 0.45
+grep -q "resuming: 2 pairs" "$dir/out" && ok || bad "experiment: --min-radius 0.45 (the range) resumes the default experiment ($(cat "$dir/out"))"
+"$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r["min_radius"] == 0.45' "$dir/exp/experiment.json" && ok ||
+  bad "experiment: the report records the rewiring radius"
+expect_error "experiment: RRT*'s shrinking radius into a floored experiment" '"min_radius": 0.45 there, none here' experiment --min-radius 0
+expect_error "experiment: negative min radius" "--min-radius must be 0 or more metres, got -0.1" experiment --min-radius -0.1 --out "$dir/exp-r"
 expect_error "experiment: pairs too far apart" "no start/goal pairs" experiment --min-distance 50
 expect_success "terrain mask.png" "$lmp" terrain --family bumps --size 1 --cells 10 --max-height 0.02 --out "$dir/mask.png"
 expect_error "experiment: mask of another size" "they must match" experiment --mask "$dir/mask.png"

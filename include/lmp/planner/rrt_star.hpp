@@ -28,14 +28,19 @@ struct RrtStarParams {
   double range = 0.45;      ///< the longest motion
   double goal_bias = 0.05;  ///< chance of sampling the goal state
   double tau = 0.5;         ///< feasibility: an edge needs success probability > tau
-  double gamma = 10;        ///< rewiring radius r(n) = min(range, gamma (log n / n)^(1/d))
+  double gamma = 10;        ///< rewiring radius r(n) = min(range, max(min_radius, gamma (log n / n)^(1/d)))
+  /// The rewiring radius never shrinks below this (any floor keeps RRT*'s guarantee, which asks
+  /// only that r(n) not fall faster than the schedule). A model that estimates no motion shorter
+  /// than m (the rover's 0.15 m) needs a floor above m: with r(n) below m no new state has a
+  /// candidate parent and the tree stops growing. The rover setups rewire within the whole range.
+  double min_radius = 0;
   std::uint64_t seed = 0;
   Budget budget{.max_iterations = 10'000};
 };
 
 /// RRT* over local motions (Karaman & Frazzoli 2011, Alg. 6): each new state takes the parent
-/// that minimises its cost among the neighbours within r(n) = min(range, gamma (log n / n)^(1/d))
-/// (their Thm. 38 asks gamma > (2 (1 + 1/d))^(1/d) (free volume / unit-ball volume)^(1/d)),
+/// that minimises its cost among the neighbours within r(n) = min(range, max(min_radius,
+/// gamma (log n / n)^(1/d))) (their Thm. 38 asks gamma > (2 (1 + 1/d))^(1/d) (free volume / unit-ball volume)^(1/d)),
 /// then becomes the parent of the neighbours it makes cheaper. Only edges with success > tau
 /// count; since r(n) <= range, every candidate is a motion the model can estimate. Node features
 /// are computed once per node, and the rewiring estimates go through the model's batched path.
@@ -53,6 +58,9 @@ class RrtStar {
       : space_(std::move(space)), model_(std::move(model)), cost_(std::move(cost)), params_(params) {
     detail::check_tree_params(params.range, params.goal_bias, params.tau);
     if (!std::isfinite(params.gamma) || !(params.gamma > 0)) throw Error("planner: gamma must be finite and positive");
+    if (!std::isfinite(params.min_radius) || !(params.min_radius >= 0)) {
+      throw Error("planner: min_radius must be finite and not negative");
+    }
   }
 
   /// The edges of the last solve()'s tree.
@@ -134,12 +142,13 @@ class RrtStar {
     return id;
   }
 
-  // The nodes within r(n) = min(range, gamma (log n / n)^(1/d)) of q, and the closest node
-  // always (it is within range, so q has at least one candidate parent).
+  // The nodes within r(n) = min(range, max(min_radius, gamma (log n / n)^(1/d))) of q, and the
+  // closest node always (it is within range, so q has at least one candidate parent).
   void neighbours(const Nearest& nearest, const State& q, std::size_t closest) {
     constexpr double d = S::dimension;
     const double n = double(tree_.size());
-    const double radius = std::min(params_.range, params_.gamma * std::pow(std::log(n + 1) / (n + 1), 1 / d));
+    const double schedule = params_.gamma * std::pow(std::log(n + 1) / (n + 1), 1 / d);
+    const double radius = std::min(params_.range, std::max(params_.min_radius, schedule));
     nearest.within(q, radius, near_);
     if (std::find(near_.begin(), near_.end(), closest) == near_.end()) near_.push_back(closest);
   }

@@ -33,6 +33,11 @@ struct RoverSetup {
   static constexpr double range = 0.45;
   static constexpr double tau = 0.5;
   static constexpr double goal_tolerance = 0.3;
+  /// RRT* rewires within the whole range (RrtStarParams::min_radius). Its shrinking radius would
+  /// fall below the model's shortest motion (0.15 m) at 47,896 nodes (gamma 10), where the tree
+  /// stops growing, and before that it holds the motions short, which the survival risk, charged
+  /// per motion, pays for.
+  static constexpr double min_radius = range;
   /// Plans keep this far inside the map: the data never had the rover nearer the edge, and
   /// patches there would show the unknown beyond it.
   static constexpr double map_margin = 0.7;
