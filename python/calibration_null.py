@@ -23,7 +23,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from experiment_misses import BadInput, load  # noqa: E402 (the directory of this script)
+from experiment_misses import BadInput, exit_status, load  # noqa: E402 (the directory of this script)
 
 BINS, MIN_COUNT, TARGET_GAP = 20, 50, 0.1
 
@@ -146,14 +146,7 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if not 1 <= args.simulations <= 1_000_000:
         parser.error(f"--simulations must be in [1, 1000000], got {args.simulations}")
-    try:
-        study(args.directory, args.partial, args.spawnable, args.simulations, args.seed)
-    except BadInput as e:
-        print(f"calibration_null: {e}", file=sys.stderr)
-        return 2
-    except BrokenPipeError:  # the reader went away (| head): not an error
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-    return 0
+    return exit_status("calibration_null", lambda: study(args.directory, args.partial, args.spawnable, args.simulations, args.seed))
 
 
 if __name__ == "__main__":

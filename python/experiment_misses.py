@@ -244,10 +244,15 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if not 0 <= args.lean <= 180:
         parser.error(f"--lean must be in [0, 180] degrees, got {args.lean}")
+    return exit_status("experiment_misses", lambda: misses(args.directory, args.partial, args.lean))
+
+
+def exit_status(program, run):
+    """Runs run(): 0, or 2 after naming what is wrong with the experiment it read."""
     try:
-        misses(args.directory, args.partial, args.lean)
+        run()
     except BadInput as e:
-        print(f"experiment_misses: {e}", file=sys.stderr)
+        print(f"{program}: {e}", file=sys.stderr)
         return 2
     except BrokenPipeError:  # the reader went away (| head): not an error
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
