@@ -58,7 +58,9 @@ TEST_CASE("rrt* arrival headings: every heading is the direction of travel and e
   const lmp::TravelHeadingSpace<> space(lmp::Box<double, 2>({0, 0}, {4, 4}));
   const Pose2<double> start{0.5, 0.5, 0.3};
   // min_radius 0.5: the rover setups' rewiring within the whole range, far more rewires
-  for (const auto& [seed, min_radius] : {std::pair{1u, 0.0}, {2u, 0.0}, {3u, 0.0}, {4u, 0.5}}) {
+  for (const auto& run : {std::pair{1u, 0.0}, {2u, 0.0}, {3u, 0.0}, {4u, 0.5}}) {
+    const std::uint64_t seed = run.first;  // not a structured binding: clang 14 cannot capture one
+    const double min_radius = run.second;
     CAPTURE(seed);
     CAPTURE(min_radius);
     lmp::RrtStar<lmp::TravelHeadingSpace<>, TurningModel, lmp::SurvivalRisk> planner(
