@@ -48,14 +48,9 @@ class PathTable:
         product = np.concatenate([np.cumprod(p[first:]) for first in range(n)])
         bins = np.minimum(BINS - 1, (product * BINS).astype(int))
         self.n, self.predicted = n, p
-        self.table = np.zeros((n + 1, BINS, 3))  # outcome, bin, (count, successes, sum of predictions)
-        for f in range(n + 1):
-            exists = a < min(f + 1, n)
-            success = exists & (b < f)
-            self.table[f, :, 0] = np.bincount(bins[exists], minlength=BINS)
-            self.table[f, :, 1] = np.bincount(bins[success], minlength=BINS)
-            self.table[f, :, 2] = np.bincount(bins[exists], weights=product[exists], minlength=BINS)
         self._a, self._b, self._bins, self._product = a, b, bins, product
+        # outcome, bin, (count, successes, sum of predictions); motions ran up to the first failure
+        self.table = np.stack([self.observed(min(f + 1, n), f) for f in range(n + 1)])
 
     def outcome_probabilities(self):
         """P(first failure at k) for k < n, then P(no failure)."""
@@ -89,21 +84,25 @@ def figures(totals):
 def null_study(trials, simulations, seed):
     """The observed figures of `trials` (solved ones: predicted_success, run) and their
     distribution over `simulations` in which each motion succeeds with its predicted probability."""
+    for t in trials:
+        if first_failure(t) == len(t["run"]["segments"]) < len(t["predicted_success"]):
+            raise BadInput("a run stopped before its last motion without a failure, which the draws cannot give")
     rng = np.random.default_rng(seed)
     tables = [PathTable(t["predicted_success"]) for t in trials]
-    observed = sum(table.observed(len(t["run"]["segments"]), first_failure(t)) for table, t in zip(tables, trials))
+    runs = [table.observed(len(t["run"]["segments"]), first_failure(t)) for table, t in zip(tables, trials)]
+    observed = sum(runs)
     totals = np.zeros((simulations, BINS, 3))
     for table in tables:
         totals += table.table[table.draw(rng, simulations)]
     ece, worst = figures(observed)
     null_ece, null_worst = figures(totals)
-    # which paths the worst observed bin's sub-paths come from
-    gaps = np.where(observed[:, 0] >= MIN_COUNT, np.abs(observed[:, 1] - observed[:, 2]) / np.maximum(observed[:, 0], 1), -1)
-    worst_bin = int(np.argmax(gaps))
-    paths_in_bin = sum(table.observed(len(t["run"]["segments"]), first_failure(t))[worst_bin, 0] > 0
-                       for table, t in zip(tables, trials))
+    # the worst observed bin (None: no bin of 50), and how many paths its sub-paths come from
+    full = observed[:, 0] >= MIN_COUNT
+    worst_bin = int(np.argmax(np.where(full, np.abs(observed[:, 1] - observed[:, 2]) / np.maximum(observed[:, 0], 1), -1)))
+    worst_bin = worst_bin if full.any() else None
+    paths_in_bin = 0 if worst_bin is None else sum(run[worst_bin, 0] > 0 for run in runs)
     return {"paths": len(trials), "sub_paths": int(observed[:, 0].sum()), "ece": float(ece), "worst_gap": float(worst),
-            "worst_bin": worst_bin, "worst_bin_sub_paths": int(observed[worst_bin, 0]),
+            "worst_bin": worst_bin, "worst_bin_sub_paths": 0 if worst_bin is None else int(observed[worst_bin, 0]),
             "worst_bin_paths": int(paths_in_bin), "null_ece": null_ece, "null_worst_gap": null_worst}
 
 
@@ -123,10 +122,13 @@ def study(directory, partial=False, spawnable=False, simulations=10000, seed=1, 
             out(f"{model}: no solved pairs")
             continue
         r = results[model] = null_study(trials, simulations, seed)
-        lower = r["worst_bin"] / BINS
         out(f"{model}: {r['paths']} solved paths, {r['sub_paths']:,} sub-paths")
-        out(f"  observed: ECE {r['ece']:.3f}, worst gap {r['worst_gap']:.2f} in bins of >= {MIN_COUNT} "
-            f"(bin {lower:.2f}-{lower + 1 / BINS:.2f}: {r['worst_bin_sub_paths']} sub-paths of {r['worst_bin_paths']} paths)")
+        if r["worst_bin"] is None:
+            where = f"no bin holds {MIN_COUNT}"
+        else:
+            lower = r["worst_bin"] / BINS
+            where = f"bin {lower:.2f}-{lower + 1 / BINS:.2f}: {r['worst_bin_sub_paths']} sub-paths of {r['worst_bin_paths']} paths"
+        out(f"  observed: ECE {r['ece']:.3f}, worst gap {r['worst_gap']:.2f} in bins of >= {MIN_COUNT} ({where})")
         for name, null, seen in (("worst gap", r["null_worst_gap"], r["worst_gap"]), ("ECE", r["null_ece"], r["ece"])):
             q = np.quantile(null, [0.05, 0.5, 0.95])
             out(f"  calibrated model's {name}: median {q[1]:.3f}, 90% within {q[0]:.3f}-{q[2]:.3f}; "

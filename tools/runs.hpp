@@ -10,6 +10,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -140,11 +141,15 @@ inline void min_radius_option(Command& c) {
                               "under which the tree stops growing once the radius falls below the 0.15 m\n"
                               "shortest motion)");
 }
-/// --min-radius, or the rover setups' own: the whole `range`.
+/// --min-radius, or the rover setups' own: the whole `range` (a larger floor would plan the same).
 inline double min_radius_of(const Command& c, double range) {
   if (!c.is_set("min-radius")) return range;
   const double r = c.real("min-radius");
-  if (!(r >= 0)) c.fail("--min-radius must be 0 or more metres, got " + c.text("min-radius"));
+  if (!(r >= 0 && r <= range)) {
+    std::ostringstream up_to;
+    up_to << range;
+    c.fail("--min-radius must be in [0, " + up_to.str() + "] metres (0 up to the range), got " + c.text("min-radius"));
+  }
   return r;
 }
 

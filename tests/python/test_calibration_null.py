@@ -86,7 +86,7 @@ def test_a_calibrated_model_expects_as_many_successes_as_it_predicts():
     """A sub-path exists when the motions before it succeeded, which its own motions do not
     depend on: so in every bin the expected successes equal the expected sum of predictions."""
     rng = np.random.default_rng(4)
-    trials = [trial(rng.uniform(0.6, 1.0, rng.integers(3, 12)), [True]) for _ in range(40)]
+    trials = [trial(p, [True] * len(p)) for p in (rng.uniform(0.6, 1.0, rng.integers(3, 12)) for _ in range(40))]
     r = calibration_null.null_study(trials, 1, seed=5)  # the figures only
     assert r["paths"] == 40
     tables = [calibration_null.PathTable(t["predicted_success"]) for t in trials]
@@ -111,6 +111,13 @@ def test_the_p_values_tell_a_calibrated_model_from_an_overconfident_one():
     bold = calibration_null.null_study(overconfident, 2000, seed=8)
     assert np.mean(bold["null_ece"] >= bold["ece"]) < 0.01
     assert bold["ece"] > 2 * np.quantile(bold["null_ece"], 0.95)
+
+
+def test_a_run_that_stopped_early_without_a_failure_is_refused():
+    stopped = {"solved": True, "predicted_success": [0.9, 0.9, 0.9],
+               "run": {"success": False, "segments": [{"success": True}]}}
+    with pytest.raises(calibration_null.BadInput, match="stopped before its last motion without a failure"):
+        calibration_null.null_study([stopped], 10, seed=1)
 
 
 def test_errors(tmp_path, capsys):

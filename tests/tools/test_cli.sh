@@ -187,7 +187,12 @@ assert plain["min_radius"] == 0.45 and plain == whole
 assert zero6["min_radius"] == 0 and whole6["min_radius"] == 0.45 and whole6["stats"]["tree_size"] > 4500
 assert zero6["stats"]["estimate_calls"] < whole6["stats"]["estimate_calls"]
 PY
-expect_error "plan: negative min radius" "--min-radius must be 0 or more metres, got -1" plan_rover --min-radius -1
+expect_error "plan: negative min radius" "--min-radius must be in [0, 0.45] metres (0 up to the range), got -1" plan_rover --min-radius -1
+expect_error "plan: a min radius beyond the range" "--min-radius must be in [0, 0.3] metres (0 up to the range), got 0.4" \
+  plan_rover --range 0.3 --min-radius 0.4
+expect_success "plan rover with RRT" plan_rover --planner rrt --out "$dir/rrt.json"
+"$lmp_python" -c 'import json,sys; p=json.load(open(sys.argv[1])); assert p["planner"] == "rrt" and "min_radius" not in p' "$dir/rrt.json" && ok ||
+  bad "an RRT plan records no rewiring radius"
 expect_error "plan: NaN min radius" "option '--min-radius' needs a finite number, got 'nan'" plan_rover --min-radius nan
 expect_error "plan: min radius for RRT" "--min-radius is RRT*'s rewiring radius: RRT does not rewire" plan_rover --planner rrt --min-radius 0.3
 expect_error "plan: negative duration weight" "--duration-weight must be in [0, 1000000], got -1" plan_rover --duration-weight -1
@@ -460,7 +465,13 @@ grep -q "resuming: 2 pairs" "$dir/out" && ok || bad "experiment: --min-radius 0.
 "$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r["min_radius"] == 0.45' "$dir/exp/experiment.json" && ok ||
   bad "experiment: the report records the rewiring radius"
 expect_error "experiment: RRT*'s shrinking radius into a floored experiment" '"min_radius": 0.45 there, none here' experiment --min-radius 0
-expect_error "experiment: negative min radius" "--min-radius must be 0 or more metres, got -0.1" experiment --min-radius -0.1 --out "$dir/exp-r"
+expect_error "experiment: negative min radius" "--min-radius must be in [0, 0.45] metres (0 up to the range), got -0.1" \
+  experiment --min-radius -0.1 --out "$dir/exp-r"
+expect_success "experiment paths, min radius 0" experiment --min-radius 0 --out "$dir/exp-r0"
+expect_success "experiment paths, min radius 0, again" experiment --min-radius 0 --out "$dir/exp-r0"
+grep -q "resuming: 2 pairs" "$dir/out" && ok || bad "experiment: --min-radius 0 resumes its experiment ($(cat "$dir/out"))"
+expect_error "experiment: a run with the shrinking radius resumed with the default" '"min_radius": none there, 0.45 here' \
+  experiment --out "$dir/exp-r0"
 expect_error "experiment: pairs too far apart" "no start/goal pairs" experiment --min-distance 50
 expect_success "terrain mask.png" "$lmp" terrain --family bumps --size 1 --cells 10 --max-height 0.02 --out "$dir/mask.png"
 expect_error "experiment: mask of another size" "they must match" experiment --mask "$dir/mask.png"

@@ -143,7 +143,8 @@ class RrtStar {
   }
 
   // The nodes within r(n) = min(range, max(min_radius, gamma (log n / n)^(1/d))) of q, and the
-  // closest node always (it is within range, so q has at least one candidate parent).
+  // closest node always (within range: a candidate parent, unless the model's shortest motion
+  // is longer than the distance).
   void neighbours(const Nearest& nearest, const State& q, std::size_t closest) {
     constexpr double d = S::dimension;
     const double n = double(tree_.size());
