@@ -60,6 +60,8 @@ struct RoverSetup {
 };
 
 static_assert(RobotSetup<RoverSetup>);
+static_assert(RoverSetup::min_radius > FixedHeadingTargets{}.min_range && RoverSetup::min_radius > PoseTargets{}.min_range,
+              "RRT* must rewire beyond the shortest motion the model estimates, or its tree stops growing");
 
 /// Setup A over SE(2), beyond the paper: every state carries the heading the rover arrives with,
 /// the direction of travel from the state before (it turns in place, then drives straight:
