@@ -40,9 +40,10 @@ struct RrtStarParams {
 
 /// RRT* over local motions (Karaman & Frazzoli 2011, Alg. 6): each new state takes the parent
 /// that minimises its cost among the neighbours within r(n) = min(range, max(min_radius,
-/// gamma (log n / n)^(1/d))) (their Thm. 38 asks gamma > (2 (1 + 1/d))^(1/d) (free volume / unit-ball volume)^(1/d)),
-/// then becomes the parent of the neighbours it makes cheaper. Only edges with success > tau
-/// count; since r(n) <= range, every candidate is a motion the model can estimate. Node features
+/// gamma (log n / n)^(1/d))) (their Thm. 38 asks gamma > (2 (1 + 1/d))^(1/d) (free volume /
+/// unit-ball volume)^(1/d)), then becomes the parent of the neighbours it makes cheaper. Only
+/// edges with success > tau count; since r(n) <= range, no candidate is too long for the model
+/// (the model's in_range rule still refuses those too short). Node features
 /// are computed once per node, and the rewiring estimates go through the model's batched path.
 /// In a space whose states record how they are reached (`arrive`, e.g. the heading of travel of
 /// TravelHeadingSpace), a node's state follows its parent, and rewiring re-estimates what that
