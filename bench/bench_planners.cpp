@@ -417,15 +417,15 @@ void lmp_rrt_star_rovernet(benchmark::State& state) {
   }
 }
 
-// The SE(2) rover as it plans for real: the shipped RoverNet, its tau (0.5), rewires that
-// re-estimate children, on the held-out map maps/holes-10m.png; the trunk in float or bfloat16;
-// RRT*'s shrinking radius (min_radius 0) or the setup's rewiring within the whole range (the
-// second argument, in cm).
+// The SE(2) rover as it plans for real: its own trained RoverNet (models/rover-se2.safetensors)
+// and tau, rewires that re-estimate children, on the held-out map maps/holes-10m.png, until the
+// tree holds the first argument's nodes; the trunk in float or bfloat16; RRT*'s shrinking radius
+// (min_radius 0) or the setup's rewiring within the whole range (the second argument, in cm).
 template <class Net>
 void lmp_rrt_star_rovernet_se2(benchmark::State& state) {
   using Setup = lmp::RoverSe2Setup;
   Setup::Net trained;
-  lmp::nn::load_weights(trained, std::filesystem::path(LMP_SOURCE_DIR) / "models/rover.safetensors");
+  lmp::nn::load_weights(trained, std::filesystem::path(LMP_SOURCE_DIR) / "models/rover-se2.safetensors");
   if constexpr (!std::is_same_v<Net, Setup::Net>) {
     if (!Net::accelerated()) return state.SkipWithError("this CPU lacks AVX-512 BF16");
   }
@@ -433,6 +433,7 @@ void lmp_rrt_star_rovernet_se2(benchmark::State& state) {
   auto map = std::make_shared<const lmp::Heightmap>(lmp::read_heightmap(
       std::filesystem::path(LMP_SOURCE_DIR) / "maps/holes-10m.png", {.resolution = 0.02, .height_scale = 0.18}));
   const lmp::TravelHeadingSpace<double> space(lmp::Box<double, 2>({0.7, 0.7}, {9.3, 9.3}));
+  const auto nodes = std::size_t(state.range(0));
   for (auto _ : state) {
     const std::size_t heap0 = heap_in_use;
     lmp::RrtStar<Setup::Space, lmp::CnnModel<Net, lmp::PoseTargets>, lmp::SurvivalRisk> planner(
@@ -440,13 +441,14 @@ void lmp_rrt_star_rovernet_se2(benchmark::State& state) {
         {.range = Setup::range,
          .tau = Setup::tau,
          .min_radius = double(state.range(1)) / 100,
-         .budget = {.max_iterations = std::size_t(state.range(0))}});
+         .budget = {.max_iterations = 10 * nodes, .max_tree_size = nodes}});
     const double cpu0 = lmp::thread_cpu_seconds();
     const auto plan = planner.solve({1, 1, 0}, {{9, 9, 0}, Setup::goal_tolerance});
     const double cpu = lmp::thread_cpu_seconds() - cpu0;
+    if (plan.stats.tree_size != nodes) return state.SkipWithError("the tree stopped growing");
     report(state, plan.stats, cpu, plan.cost, heap_in_use - heap0);
     state.counters["cpu_s"] = cpu;
-    state.counters["cpu_s/10k_nodes"] = cpu / double(plan.stats.tree_size) * 1e4;
+    state.counters["rewires/node"] = double(plan.stats.rewires) / double(nodes);
   }
 }
 
@@ -502,13 +504,13 @@ BENCHMARK(lmp_rrt_star_rovernet)->Arg(10'500)->Iterations(1)->Unit(benchmark::kM
 using RoverNet = lmp::RoverSe2Setup::Net;
 constexpr long whole_range = long(lmp::RoverSe2Setup::min_radius * 100 + 0.5);
 BENCHMARK_TEMPLATE(lmp_rrt_star_rovernet_se2, RoverNet)
-    ->Args({20'000, 0})
-    ->Args({20'000, whole_range})
+    ->Args({10'000, 0})
+    ->Args({10'000, whole_range})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(lmp_rrt_star_rovernet_se2, lmp::nn::Bf16Net<RoverNet>)
-    ->Args({20'000, 0})
-    ->Args({20'000, whole_range})
+    ->Args({10'000, 0})
+    ->Args({10'000, whole_range})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(lmp_sst_diffdrivenet)->Iterations(1)->Unit(benchmark::kMillisecond);

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the lmp authors
 
-// Termination: every limit alone and in combination, stop requests from another thread and
-// progress reports, the same for all three planners. Time limits run on a clock that the model
+// Termination: every limit (iterations, tree size, wall and CPU time, first solution) alone and
+// in combination, stop requests from another thread and progress reports, the same for all three
+// planners. Time limits run on a clock that the model
 // advances by 1 ms per estimate, so that where a run ends is exact whatever the machine's speed.
 #include <doctest/doctest.h>
 
@@ -95,6 +96,13 @@ TEST_CASE_TEMPLATE("budgets: iterations, wall time, CPU time, first solution, an
                    Case, RrtCase, RrtStarCase, SstCase) {
   // Iterations alone: exactly that many.
   CHECK(Case::run({.max_iterations = 777}, false).stats.iterations == 777);
+  SUBCASE("tree size alone: exactly that many nodes, after more iterations than nodes") {
+    const auto plan = Case::run({.max_iterations = 1'000'000, .max_tree_size = 300}, false);  // a bound, if it never grows
+    CHECK(plan.stats.tree_size == 300);
+    CHECK(plan.stats.iterations > 300);
+    // The iteration that added the 300th node was the last.
+    CHECK(Case::run({.max_iterations = plan.stats.iterations - 1}, false).stats.tree_size < 300);
+  }
   SUBCASE("wall time alone ends the run at the first check past the limit") {
     ManualClock clock;
     Checks checks;

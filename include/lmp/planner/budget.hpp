@@ -50,6 +50,9 @@ struct PlanningProgress {
 /// every iteration.
 struct Budget {
   std::size_t max_iterations = std::numeric_limits<std::size_t>::max();
+  /// The run ends once the tree holds this many nodes (an iteration adds at most one, so the
+  /// tree ends with exactly this many unless another limit comes first).
+  std::size_t max_tree_size = std::numeric_limits<std::size_t>::max();
   double max_wall_seconds = std::numeric_limits<double>::infinity();
   double max_cpu_seconds = std::numeric_limits<double>::infinity();  ///< of the planning thread
   bool stop_at_first_solution = false;
@@ -85,7 +88,8 @@ class BudgetTracker {
       report(now);
     }
     const bool solved = now.best_cost < std::numeric_limits<double>::infinity();
-    if (now.iterations >= budget_.max_iterations || (solved && budget_.stop_at_first_solution)) return true;
+    if (now.iterations >= budget_.max_iterations || now.tree_size >= budget_.max_tree_size) return true;
+    if (solved && budget_.stop_at_first_solution) return true;
     if (budget_.stop.stop_requested()) return true;
     const bool wall_limited = budget_.max_wall_seconds < std::numeric_limits<double>::infinity();
     const bool cpu_limited = budget_.max_cpu_seconds < std::numeric_limits<double>::infinity();

@@ -160,7 +160,11 @@ class RrtStar {
   std::optional<Edge> choose_parent(const State& q, PlannerStats& stats) {
     std::optional<Edge> best;
     double best_cost = std::numeric_limits<double>::infinity();
-    for (const std::size_t i : near_) {
+    // Neighbours whose features are known go first: the best edge among them may spare the
+    // trunk pass of a neighbour that then cannot win. The order decides only between exact ties.
+    parents_.assign(near_.begin(), near_.end());
+    std::stable_partition(parents_.begin(), parents_.end(), [&](std::size_t i) { return tree_[i].features.has_value(); });
+    for (const std::size_t i : parents_) {
       if (tree_[i].cost >= best_cost) continue;
       if (!in_range(model_, tree_[i].state, q)) {
         ++stats.rejected_out_of_range;
@@ -287,7 +291,7 @@ class RrtStar {
   RrtStarParams params_;
   std::vector<Node> tree_;
   // Scratch of one iteration, kept to reuse its memory.
-  std::vector<std::size_t> near_, rewired_;
+  std::vector<std::size_t> near_, parents_, rewired_;
   std::vector<State> targets_, child_targets_;
   std::vector<MotionEstimate> estimates_, child_estimates_;
   std::vector<double> child_costs_;
