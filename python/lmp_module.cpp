@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -162,7 +163,7 @@ class Network {
 };
 
 py::dict plan_dict(bool solved, const std::vector<lmp::Pose2<double>>& states, const std::vector<lmp::MotionEstimate>& estimates,
-                   double cost, std::size_t iterations) {
+                   double cost, const lmp::PlannerStats& stats) {
   py::array_t<double> s({py::ssize_t(states.size()), py::ssize_t(3)});
   for (std::size_t i = 0; i < states.size(); ++i) {
     s.mutable_at(py::ssize_t(i), 0) = states[i].x, s.mutable_at(py::ssize_t(i), 1) = states[i].y;
@@ -178,16 +179,22 @@ py::dict plan_dict(bool solved, const std::vector<lmp::Pose2<double>>& states, c
   out["regression"] = d;
   out["success_probability"] = solved ? product : 0.0;
   out["cost"] = cost;
-  out["iterations"] = iterations;
+  out["iterations"] = stats.iterations;
+  out["tree_size"] = stats.tree_size;
+  out["features_calls"] = stats.features_calls;
+  out["estimate_calls"] = stats.estimate_calls;
+  out["rewires"] = stats.rewires;
   return out;
 }
 
 // Plans with the setup's planner, the budget in iterations and/or seconds: rover: RRT* over
 // positions with the start's heading held; rover-se2: RRT* over poses, each with the heading the
 // rover arrives with (the edge cost of both: the survival risk plus duration_weight per
-// predicted second); diffdrive: SST, one unit per edge.
+// predicted second; RRT* rewires within min_radius at least, the setup's when None); diffdrive:
+// SST, one unit per edge.
 py::dict plan(const Network& network, std::shared_ptr<const lmp::Heightmap> map, std::vector<double> start,
-              std::vector<double> goal, std::size_t iterations, double seconds, std::uint64_t seed, double duration_weight) {
+              std::vector<double> goal, std::size_t iterations, double seconds, std::uint64_t seed, double duration_weight,
+              std::optional<double> min_radius) {
   if (start.size() != 3 || goal.size() < 2) throw py::value_error("start must be (x, y, theta), goal (x, y)");
   for (const double v : start) {
     if (!std::isfinite(v)) throw py::value_error("start: not finite");
@@ -199,6 +206,10 @@ py::dict plan(const Network& network, std::shared_ptr<const lmp::Heightmap> map,
     throw py::value_error("duration_weight must be in [0, " + std::to_string(int(max)) + "], got " +
                           py::str(py::float_(duration_weight)).cast<std::string>());
   }
+  if (min_radius && !(*min_radius >= 0 && *min_radius <= lmp::RoverSetup::range)) {
+    throw py::value_error("min_radius must be in [0, " + py::str(py::float_(lmp::RoverSetup::range)).cast<std::string>() +
+                          "] metres (0 up to the range), got " + py::str(py::float_(*min_radius)).cast<std::string>());
+  }
   const lmp::Budget budget{.max_iterations = iterations,
                            .max_wall_seconds = seconds > 0 ? seconds : std::numeric_limits<double>::infinity()};
   const auto plan_rover = [&]<class Setup>(Setup) {
@@ -206,7 +217,7 @@ py::dict plan(const Network& network, std::shared_ptr<const lmp::Heightmap> map,
     const auto model = lmp::rover_model<Setup>(network.get<typename Setup::Net>(), map, start[2]);
     lmp::RrtStar<typename Setup::Space, typename Setup::Model, lmp::RiskAndDuration> planner(
         typename Setup::Space(lmp::rover_planning_box(*map)), model, {duration_weight},
-        {.range = Setup::range, .tau = Setup::tau, .min_radius = Setup::min_radius, .seed = seed, .budget = budget});
+        {.range = Setup::range, .tau = Setup::tau, .min_radius = min_radius.value_or(Setup::min_radius), .seed = seed, .budget = budget});
     const auto result = [&] {
       py::gil_scoped_release release;
       return planner.solve(lmp::rover_state<State>({start[0], start[1], start[2]}),
@@ -214,11 +225,12 @@ py::dict plan(const Network& network, std::shared_ptr<const lmp::Heightmap> map,
     }();
     std::vector<lmp::Pose2<double>> states;
     for (const auto& q : result.states) states.push_back(lmp::rover_pose(q, start[2]));
-    return plan_dict(result.solved, states, result.estimates, result.cost, result.stats.iterations);
+    return plan_dict(result.solved, states, result.estimates, result.cost, result.stats);
   };
   if (network.setup() == lmp::RoverSetup::name) return plan_rover(lmp::RoverSetup{});
   if (network.setup() == lmp::RoverSe2Setup::name) return plan_rover(lmp::RoverSe2Setup{});
   if (duration_weight > 0) throw py::value_error("duration_weight is for the rover setups: the differential drive's SST counts edges");
+  if (min_radius) throw py::value_error("min_radius is the rover's RRT* rewiring radius: the differential drive plans with SST");
   using Setup = lmp::DiffDriveSetup;
   const Setup::Model model(network.get<Setup::Net>(), map, Setup::geometry);
   const Setup::System system(Setup::Space({map->origin(), map->origin() + map->extent()}, Setup::heading_weight));
@@ -227,7 +239,7 @@ py::dict plan(const Network& network, std::shared_ptr<const lmp::Heightmap> map,
     py::gil_scoped_release release;
     return sst.solve({start[0], start[1], start[2]}, {{goal[0], goal[1], 0}, Setup::goal_tolerance});
   }();
-  py::dict out = plan_dict(result.solved, result.states, result.estimates, result.cost, result.stats.iterations);
+  py::dict out = plan_dict(result.solved, result.states, result.estimates, result.cost, result.stats);
   py::array_t<double> controls({py::ssize_t(result.controls.size()), py::ssize_t(2)});
   for (std::size_t i = 0; i < result.controls.size(); ++i) {
     controls.mutable_at(py::ssize_t(i), 0) = result.controls[i].v, controls.mutable_at(py::ssize_t(i), 1) = result.controls[i].omega;
@@ -483,11 +495,13 @@ PYBIND11_MODULE(lmp, m) {
            "(success probability, regression) [n, 2] for patches [n, s, s] and motions [n, 2] in the setup's units.");
 
   m.def("plan", &plan, py::arg("network"), py::arg("map"), py::arg("start"), py::arg("goal"), py::arg("iterations") = 10000,
-        py::arg("seconds") = 0.0, py::arg("seed") = 0, py::arg("duration_weight") = 0.0,
+        py::arg("seconds") = 0.0, py::arg("seed") = 0, py::arg("duration_weight") = 0.0, py::arg("min_radius") = py::none(),
         "Plans from start (x, y, theta) to goal (x, y) with the network's setup (rover: RRT* at the start's heading; "
         "rover-se2: RRT* over poses with the heading of arrival; diffdrive: SST); rover edges cost -log p plus "
-        "duration_weight per predicted second. A dict with solved, states [n, 3], p_success, regression, "
-        "success_probability, cost (and controls).");
+        "duration_weight per predicted second, and RRT* rewires within at least min_radius metres (None: the "
+        "setup's, the whole 0.45 m range; 0: RRT*'s shrinking radius alone). A dict with solved, states [n, 3], "
+        "p_success, regression, success_probability, cost (and controls), and the planner's iterations, tree_size, "
+        "features_calls, estimate_calls and rewires.");
   m.def("simulate_diffdrive", &simulate_diffdrive, py::arg("map"), py::arg("start"), py::arg("controls"),
         "Runs controls [n, 2] (v, omega; 1 s each) in the differential drive's simulator: a dict with success and, "
         "per motion that ran, motions_success, motions_duration, motions_failure, motions_end [k, 3].");

@@ -166,10 +166,30 @@ def test_rover_se2_plans_poses_with_their_arrival_headings():
     for bad in (-1.0, np.nan, 1e7):
         with pytest.raises(ValueError, match="duration_weight must be in"):
             lmp.plan(net, terrain, start, goal, iterations=10, duration_weight=bad)
+    for bad in (-0.1, np.nan, 0.5):
+        with pytest.raises(ValueError, match=r"min_radius must be in \[0, 0.45\] metres"):
+            lmp.plan(net, terrain, start, goal, iterations=10, min_radius=bad)
     door = lmp.read_heightmap(os.path.join(ROOT, "maps", "door.png"), 0.00625, height_scale=0.2)
+    diffdrive = lmp.Network("diffdrive", os.path.join(MODELS, "diffdrive.safetensors"))
     with pytest.raises(ValueError, match="duration_weight is for the rover setups"):
-        lmp.plan(lmp.Network("diffdrive", os.path.join(MODELS, "diffdrive.safetensors")), door, (1.5, 4.0, 0.0), (4.0, 2.0),
-                 iterations=10, duration_weight=1.0)
+        lmp.plan(diffdrive, door, (1.5, 4.0, 0.0), (4.0, 2.0), iterations=10, duration_weight=1.0)
+    with pytest.raises(ValueError, match="min_radius is the rover's RRT"):
+        lmp.plan(diffdrive, door, (1.5, 4.0, 0.0), (4.0, 2.0), iterations=10, min_radius=0.2)
+
+
+def test_rover_rrt_star_rewires_within_min_radius():
+    # RRT*'s shrinking radius 10 (log n / n)^(1/2) falls below the 0.45 m range past about 4,000
+    # nodes: before that every floor grows the same tree; after it a lower floor rewires less,
+    # and the default is the whole range.
+    net = lmp.Network("rover", os.path.join(MODELS, "rover.safetensors"))
+    terrain = lmp.generate_terrain("bumps", size=5, cells=250, max_height=0.1, seed=3)
+    start, goal = (1.0, 1.0, 0.5), (4.0, 4.0)
+    plans = {r: lmp.plan(net, terrain, start, goal, iterations=6000, seed=1, min_radius=r) for r in (None, 0.45, 0.0)}
+    assert all(p["solved"] and p["tree_size"] > 4500 for p in plans.values())
+    assert np.array_equal(plans[None]["states"], plans[0.45]["states"]) and plans[None]["rewires"] == plans[0.45]["rewires"]
+    assert plans[0.0]["rewires"] < plans[None]["rewires"] and plans[0.0]["estimate_calls"] < plans[None]["estimate_calls"]
+    short = {r: lmp.plan(net, terrain, start, goal, iterations=300, seed=1, min_radius=r) for r in (None, 0.0)}
+    assert short[0.0]["rewires"] == short[None]["rewires"] and np.array_equal(short[None]["states"], short[0.0]["states"])
 
 
 @pytest.mark.skipif(not hasattr(lmp, "simulate_rover"), reason="the module was built without MuJoCo")
