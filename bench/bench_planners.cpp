@@ -445,7 +445,7 @@ void lmp_rrt_star_rovernet_se2(benchmark::State& state) {
     const double cpu0 = lmp::thread_cpu_seconds();
     const auto plan = planner.solve({1, 1, 0}, {{9, 9, 0}, Setup::goal_tolerance});
     const double cpu = lmp::thread_cpu_seconds() - cpu0;
-    if (plan.stats.tree_size != nodes) return state.SkipWithError("the tree stopped growing");
+    if (plan.stats.tree_size != nodes) return state.SkipWithError("the tree has too few nodes after 10 iterations per node");
     report(state, plan.stats, cpu, plan.cost, heap_in_use - heap0);
     state.counters["cpu_s"] = cpu;
     state.counters["rewires/node"] = double(plan.stats.rewires) / double(nodes);

@@ -50,8 +50,9 @@ struct PlanningProgress {
 /// every iteration.
 struct Budget {
   std::size_t max_iterations = std::numeric_limits<std::size_t>::max();
-  /// The run ends once the tree holds this many nodes (an iteration adds at most one, so the
-  /// tree ends with exactly this many unless another limit comes first).
+  /// The run ends once the tree holds this many nodes (Sst: live nodes). An iteration adds at
+  /// most one, so the tree ends with exactly this many unless another limit comes first. A tree
+  /// may never get there (Sst's pruned tree levels off): pair it with another limit.
   std::size_t max_tree_size = std::numeric_limits<std::size_t>::max();
   double max_wall_seconds = std::numeric_limits<double>::infinity();
   double max_cpu_seconds = std::numeric_limits<double>::infinity();  ///< of the planning thread

@@ -162,8 +162,12 @@ class RrtStar {
     double best_cost = std::numeric_limits<double>::infinity();
     // Neighbours whose features are known go first: the best edge among them may spare the
     // trunk pass of a neighbour that then cannot win. The order decides only between exact ties.
-    parents_.assign(near_.begin(), near_.end());
-    std::stable_partition(parents_.begin(), parents_.end(), [&](std::size_t i) { return tree_[i].features.has_value(); });
+    parents_.clear();
+    for (const bool cached : {true, false}) {
+      for (const std::size_t i : near_) {
+        if (tree_[i].features.has_value() == cached) parents_.push_back(i);
+      }
+    }
     for (const std::size_t i : parents_) {
       if (tree_[i].cost >= best_cost) continue;
       if (!in_range(model_, tree_[i].state, q)) {
