@@ -562,7 +562,8 @@ nlohmann::json side_report(const ModelTrials& m, std::span<const experiment::Pat
                    {"executed_success_rate", per_solved(double(succeeded))}, {"mean_predicted_path_success", per_solved(predicted)}};
   // What this side planned with, so that the file says what was compared.
   for (const char* key :
-       {"weights", "planning_seconds", "planning_iterations", "planning_clock", "steering", "duration_weight", "min_radius"}) {
+       {"weights", "planning_seconds", "planning_iterations", "planning_nodes", "planning_clock", "steering", "duration_weight",
+        "min_radius"}) {
     if (m.parameters.contains(key)) j[key] = m.parameters[key];
   }
   if (m.model == "geometric") j["baseline_parameters"] = m.parameters["baseline_parameters"];

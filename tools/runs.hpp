@@ -90,35 +90,41 @@ inline experiment::StartNoise start_noise(const Command& c, bool rover) {
   return n;
 }
 
-/// The planning budget from --time, --clock and --iterations: --time counts wall-clock seconds,
-/// or with --clock cpu the planning thread's CPU seconds, which a loaded or shared machine does
-/// not shorten (shards of an experiment on busy hosts get the same search). With --time and
-/// --iterations, whichever ends first; --iterations alone is the only limit, so runs reproduce.
+/// The planning budget from --time, --clock, --iterations and --nodes: --time counts wall-clock
+/// seconds, or with --clock cpu the planning thread's CPU seconds, which a loaded or shared
+/// machine does not shorten (shards of an experiment on busy hosts get the same search). With
+/// several, whichever ends first; --iterations or --nodes without --time are the only limits, so
+/// runs reproduce.
 inline Budget planning_budget(const Command& c) {
   Budget b;
   if (c.is_set("iterations")) b.max_iterations = std::size_t(c.count("iterations", std::int64_t(1) << 40));
+  if (c.is_set("nodes")) b.max_tree_size = std::size_t(c.count("nodes", std::int64_t(1) << 40));
+  const bool counted = c.is_set("iterations") || c.is_set("nodes");
   const std::string clock = c.text("clock");
   if (clock != "wall" && clock != "cpu") c.fail("--clock must be wall or cpu, got '" + clock + "'");
-  if (clock == "cpu" && c.is_set("iterations") && !c.is_set("time")) c.fail("--clock cpu needs --time (it says what --time counts)");
-  if (!c.is_set("iterations") || c.is_set("time")) (clock == "cpu" ? b.max_cpu_seconds : b.max_wall_seconds) = c.positive("time");
+  if (clock == "cpu" && counted && !c.is_set("time")) c.fail("--clock cpu needs --time (it says what --time counts)");
+  if (!counted || c.is_set("time")) (clock == "cpu" ? b.max_cpu_seconds : b.max_wall_seconds) = c.positive("time");
   return b;
 }
 
-/// Declares --time, --clock and --iterations, the options planning_budget reads.
+/// Declares --time, --clock, --iterations and --nodes, the options planning_budget reads.
 inline Command& budget_options(Command& c, const std::string& per) {
-  return c.option("time", "S", "planning time " + per + ", seconds (none with --iterations alone)", "10")
+  return c.option("time", "S", "planning time " + per + ", seconds (none with --iterations or --nodes alone)", "10")
       .option("clock", "wall|cpu", "what --time counts: wall-clock or the planning thread's CPU seconds", "wall")
-      .option("iterations", "N", "planning iterations " + per + " (default: none; alone: reproducible plans)");
+      .option("iterations", "N", "planning iterations " + per + " (default: none; alone: reproducible plans)")
+      .option("nodes", "N", "plan until the tree holds N nodes (SST: live nodes), " + per +
+                                " (default: none; the paper's trees had 10000; pair it with --iterations or --time where a tree may stop growing)");
 }
 
 /// A budget in a report: planning_seconds and planning_iterations (null where there is no such
-/// limit) and, for a CPU-time budget only, "planning_clock": "cpu" (reports of wall-clock
-/// budgets stay as they were).
+/// limit), and only where they are set (so that earlier reports and experiments stay as they
+/// were) "planning_nodes" and, for a CPU-time budget, "planning_clock": "cpu".
 inline nlohmann::json budget_json(const Budget& b) {
   const auto limit = [](auto value, auto none) { return value == none ? nlohmann::json(nullptr) : nlohmann::json(value); };
   const bool cpu = std::isfinite(b.max_cpu_seconds);
   nlohmann::json j{{"planning_seconds", limit(cpu ? b.max_cpu_seconds : b.max_wall_seconds, std::numeric_limits<double>::infinity())},
                    {"planning_iterations", limit(b.max_iterations, std::numeric_limits<std::size_t>::max())}};
+  if (b.max_tree_size != std::numeric_limits<std::size_t>::max()) j["planning_nodes"] = b.max_tree_size;
   if (cpu) j["planning_clock"] = "cpu";
   return j;
 }

@@ -232,6 +232,18 @@ expect_error "plan: a CPU clock without --time" "--clock cpu needs --time" "$lmp
   --resolution 0.02 --weights "$dir/rover.safetensors" --start 0.8,0.8,0 --goal 2,2 --iterations 10 --clock cpu --out "$dir/cpu2.json"
 expect_error "plan: negative time" "--time' must be positive" plan_rover --time -1
 expect_error "plan: zero iterations" "--iterations must be in [1, " plan_rover --iterations 0
+expect_error "plan: zero nodes" "--nodes must be in [1, " plan_rover --nodes 0
+expect_error "plan: a CPU clock with --nodes alone" "--clock cpu needs --time" "$lmp" plan --setup rover --map "$dir/map.png" \
+  --resolution 0.02 --weights "$dir/rover.safetensors" --start 0.8,0.8,0 --goal 2,2 --nodes 10 --clock cpu --out "$dir/cpu3.json"
+# A tree-size budget alone: exactly that many nodes, no time limit, and recorded in the plan file.
+expect_success "plan rover, 700 nodes" "$lmp" plan --setup rover --map "$dir/map.png" --resolution 0.02 \
+  --weights "$dir/rover.safetensors" --start 0.8,0.8,0 --goal 2,2 --nodes 700 --seed 5 --out "$dir/nodes.json"
+"$lmp_python" - "$dir/nodes.json" <<'PY' && ok || bad "--nodes alone ends the plan at that many nodes and the plan file records it"
+import json, sys
+plan = json.load(open(sys.argv[1]))
+assert plan["stats"]["tree_size"] == 700 and plan["stats"]["iterations"] > 700, plan["stats"]
+assert plan["planning_nodes"] == 700 and plan["planning_seconds"] is None and plan["planning_iterations"] is None, plan
+PY
 expect_error "plan: zero resolution" "--resolution' must be positive" plan_rover --resolution 0
 expect_error "plan: start outside" "the start (9.000000, 0.500000) lies outside the map" plan_rover --start 9,0.5,0
 expect_error "plan: goal outside" "the goal" plan_rover --goal -1,2
@@ -423,6 +435,7 @@ cmp -s "$dir/e4/experiment.json" "$dir/e4s0/experiment.json" && [[ ! -e "$dir/e4
   bad "merge --partial with every pair finished writes the whole report"
 expect_error "experiment: other options into the same directory" '"seed": 0 there, 1 here' experiment4 --seed 1 --out "$dir/e4"
 expect_error "experiment: another clock into the same directory" '"planning_clock"' experiment4 --clock cpu --out "$dir/e4"
+expect_error "experiment: a tree-size budget into the same directory" '"planning_nodes": none there, 100 here' experiment4 --nodes 100 --out "$dir/e4"
 expect_error "experiment: malformed shard" "--shard needs i/n with 0 <= i < n" experiment4 --shard 2/2 --out "$dir/e4x"
 expect_error "merge: not an experiment" "no parameters.json" "$lmp" experiment merge --out "$dir/nothing"
 mkdir -p "$dir/e4none/pairs" && cp "$dir/e4s0/pairs/parameters.json" "$dir/e4none/pairs/"
