@@ -112,8 +112,8 @@ inline Command& budget_options(Command& c, const std::string& per) {
   return c.option("time", "S", "planning time " + per + ", seconds (none with --iterations or --nodes alone)", "10")
       .option("clock", "wall|cpu", "what --time counts: wall-clock or the planning thread's CPU seconds", "wall")
       .option("iterations", "N", "planning iterations " + per + " (default: none; alone: reproducible plans)")
-      .option("nodes", "N", "plan until the tree holds N nodes (SST: live nodes), " + per +
-                                " (default: none; the paper's trees had 10000; pair it with --iterations or --time where a tree may stop growing)");
+      .option("nodes", "N", "tree nodes " + per + " at which planning stops (SST: live ones; default: none; the paper's "
+                            "trees had 10000; alone: reproducible plans, but pair it with --time where a tree may stop growing)");
 }
 
 /// A budget in a report: planning_seconds and planning_iterations (null where there is no such
