@@ -93,12 +93,16 @@ inline experiment::StartNoise start_noise(const Command& c, bool rover) {
 /// The planning budget from --time, --clock, --iterations and --nodes: --time counts wall-clock
 /// seconds, or with --clock cpu the planning thread's CPU seconds, which a loaded or shared
 /// machine does not shorten (shards of an experiment on busy hosts get the same search). With
-/// several, whichever ends first; --iterations or --nodes without --time are the only limits, so
-/// runs reproduce.
+/// several, whichever ends first; counts without --time are the only limits, so runs reproduce.
+/// --nodes needs another limit: a tree may stop growing (SST's pruned tree, RRT* whose radius
+/// falls below the shortest motion, a start with no feasible motion).
 inline Budget planning_budget(const Command& c) {
   Budget b;
   if (c.is_set("iterations")) b.max_iterations = std::size_t(c.count("iterations", std::int64_t(1) << 40));
   if (c.is_set("nodes")) b.max_tree_size = std::size_t(c.count("nodes", std::int64_t(1) << 40));
+  if (c.is_set("nodes") && !c.is_set("iterations") && !c.is_set("time")) {
+    c.fail("--nodes needs --iterations or --time as well: a tree may stop growing before it has that many nodes");
+  }
   const bool counted = c.is_set("iterations") || c.is_set("nodes");
   const std::string clock = c.text("clock");
   if (clock != "wall" && clock != "cpu") c.fail("--clock must be wall or cpu, got '" + clock + "'");
@@ -109,11 +113,11 @@ inline Budget planning_budget(const Command& c) {
 
 /// Declares --time, --clock, --iterations and --nodes, the options planning_budget reads.
 inline Command& budget_options(Command& c, const std::string& per) {
-  return c.option("time", "S", "planning time " + per + ", seconds (none with --iterations or --nodes alone)", "10")
+  return c.option("time", "S", "planning time " + per + ", seconds (none if --iterations is given without it)", "10")
       .option("clock", "wall|cpu", "what --time counts: wall-clock or the planning thread's CPU seconds", "wall")
-      .option("iterations", "N", "planning iterations " + per + " (default: none; alone: reproducible plans)")
-      .option("nodes", "N", "tree nodes " + per + " at which planning stops (SST: live ones; default: none; the paper's "
-                            "trees had 10000; alone: reproducible plans, but pair it with --time where a tree may stop growing)");
+      .option("iterations", "N", "planning iterations " + per + " (default: none; without --time: reproducible plans)")
+      .option("nodes", "N", "tree nodes " + per + " at which planning stops (live ones in SST; default: none; the paper's "
+                            "RRT* trees had about 10000); needs --iterations (reproducible) or --time too");
 }
 
 /// A budget in a report: planning_seconds and planning_iterations (null where there is no such

@@ -233,16 +233,19 @@ expect_error "plan: a CPU clock without --time" "--clock cpu needs --time" "$lmp
 expect_error "plan: negative time" "--time' must be positive" plan_rover --time -1
 expect_error "plan: zero iterations" "--iterations must be in [1, " plan_rover --iterations 0
 expect_error "plan: zero nodes" "--nodes must be in [1, " plan_rover --nodes 0
-expect_error "plan: a CPU clock with --nodes alone" "--clock cpu needs --time" "$lmp" plan --setup rover --map "$dir/map.png" \
-  --resolution 0.02 --weights "$dir/rover.safetensors" --start 0.8,0.8,0 --goal 2,2 --nodes 10 --clock cpu --out "$dir/cpu3.json"
-# A tree-size budget alone: exactly that many nodes, no time limit, and recorded in the plan file.
+expect_error "plan: a CPU clock with counts alone" "--clock cpu needs --time" "$lmp" plan --setup rover --map "$dir/map.png" \
+  --resolution 0.02 --weights "$dir/rover.safetensors" --start 0.8,0.8,0 --goal 2,2 --nodes 10 --iterations 10 --clock cpu \
+  --out "$dir/cpu3.json"
+expect_error "plan: --nodes alone" "--nodes needs --iterations or --time as well" "$lmp" plan --setup rover --map "$dir/map.png" \
+  --resolution 0.02 --weights "$dir/rover.safetensors" --start 0.8,0.8,0 --goal 2,2 --nodes 10 --out "$dir/nodes0.json"
+# A tree-size budget first: exactly that many nodes, no time limit, and recorded in the plan file.
 expect_success "plan rover, 700 nodes" "$lmp" plan --setup rover --map "$dir/map.png" --resolution 0.02 \
-  --weights "$dir/rover.safetensors" --start 0.8,0.8,0 --goal 2,2 --nodes 700 --seed 5 --out "$dir/nodes.json"
-"$lmp_python" - "$dir/nodes.json" <<'PY' && ok || bad "--nodes alone ends the plan at that many nodes and the plan file records it"
+  --weights "$dir/rover.safetensors" --start 0.8,0.8,0 --goal 2,2 --nodes 700 --iterations 100000 --seed 5 --out "$dir/nodes.json"
+"$lmp_python" - "$dir/nodes.json" <<'PY' && ok || bad "--nodes ends the plan at that many nodes and the plan file records it"
 import json, sys
 plan = json.load(open(sys.argv[1]))
-assert plan["stats"]["tree_size"] == 700 and plan["stats"]["iterations"] > 700, plan["stats"]
-assert plan["planning_nodes"] == 700 and plan["planning_seconds"] is None and plan["planning_iterations"] is None, plan
+assert plan["stats"]["tree_size"] == 700 and 700 < plan["stats"]["iterations"] < 100000, plan["stats"]
+assert plan["planning_nodes"] == 700 and plan["planning_seconds"] is None and plan["planning_iterations"] == 100000, plan
 PY
 expect_error "plan: zero resolution" "--resolution' must be positive" plan_rover --resolution 0
 expect_error "plan: start outside" "the start (9.000000, 0.500000) lies outside the map" plan_rover --start 9,0.5,0
