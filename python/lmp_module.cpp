@@ -187,14 +187,14 @@ py::dict plan_dict(bool solved, const std::vector<lmp::Pose2<double>>& states, c
   return out;
 }
 
-// Plans with the setup's planner, the budget in iterations and/or seconds: rover: RRT* over
+// Plans with the setup's planner, the budget in iterations, seconds and/or nodes: rover: RRT* over
 // positions with the start's heading held; rover-se2: RRT* over poses, each with the heading the
 // rover arrives with (the edge cost of both: the survival risk plus duration_weight per
 // predicted second; RRT* rewires within min_radius at least, the setup's when None); diffdrive:
 // SST, one unit per edge.
 py::dict plan(const Network& network, std::shared_ptr<const lmp::Heightmap> map, std::vector<double> start,
               std::vector<double> goal, std::size_t iterations, double seconds, std::uint64_t seed, double duration_weight,
-              std::optional<double> min_radius) {
+              std::optional<double> min_radius, std::optional<std::size_t> nodes) {
   if (start.size() != 3 || goal.size() < 2) throw py::value_error("start must be (x, y, theta), goal (x, y)");
   for (const double v : start) {
     if (!std::isfinite(v)) throw py::value_error("start: not finite");
@@ -210,7 +210,9 @@ py::dict plan(const Network& network, std::shared_ptr<const lmp::Heightmap> map,
     throw py::value_error("min_radius must be in [0, " + py::str(py::float_(lmp::RoverSetup::range)).cast<std::string>() +
                           "] metres (0 up to the range), got " + py::str(py::float_(*min_radius)).cast<std::string>());
   }
+  if (nodes && *nodes == 0) throw py::value_error("nodes must be at least 1 (None: no limit on the tree's size)");
   const lmp::Budget budget{.max_iterations = iterations,
+                           .max_tree_size = nodes.value_or(std::numeric_limits<std::size_t>::max()),
                            .max_wall_seconds = seconds > 0 ? seconds : std::numeric_limits<double>::infinity()};
   const auto plan_rover = [&]<class Setup>(Setup) {
     using State = typename Setup::Space::State;
@@ -496,8 +498,10 @@ PYBIND11_MODULE(lmp, m) {
 
   m.def("plan", &plan, py::arg("network"), py::arg("map"), py::arg("start"), py::arg("goal"), py::arg("iterations") = 10000,
         py::arg("seconds") = 0.0, py::arg("seed") = 0, py::arg("duration_weight") = 0.0, py::arg("min_radius") = py::none(),
+        py::arg("nodes") = py::none(),
         "Plans from start (x, y, theta) to goal (x, y) with the network's setup (rover: RRT* at the start's heading; "
-        "rover-se2: RRT* over poses with the heading of arrival; diffdrive: SST); rover edges cost -log p plus "
+        "rover-se2: RRT* over poses with the heading of arrival; diffdrive: SST) until iterations, seconds (if > 0) "
+        "or a tree of nodes nodes (SST: live ones), whichever comes first; rover edges cost -log p plus "
         "duration_weight per predicted second, and RRT* rewires within at least min_radius metres (None: the "
         "setup's, the whole 0.45 m range; 0: RRT*'s shrinking radius alone). A dict with solved, states [n, 3], "
         "p_success, regression, success_probability, cost (and controls), and the planner's iterations, tree_size, "

@@ -177,7 +177,7 @@ def test_rover_se2_plans_poses_with_their_arrival_headings():
         lmp.plan(diffdrive, door, (1.5, 4.0, 0.0), (4.0, 2.0), iterations=10, min_radius=0.2)
 
 
-def test_rover_rrt_star_rewires_within_min_radius():
+def test_rover_rrt_star_min_radius_and_nodes():
     # RRT*'s shrinking radius 10 (log n / n)^(1/2) falls below the 0.45 m range past about 4,000
     # nodes: before that every floor grows the same tree; after it a lower floor rewires less,
     # and the default is the whole range.
@@ -190,6 +190,11 @@ def test_rover_rrt_star_rewires_within_min_radius():
     assert plans[0.0]["rewires"] < plans[None]["rewires"] and plans[0.0]["estimate_calls"] < plans[None]["estimate_calls"]
     short = {r: lmp.plan(net, terrain, start, goal, iterations=300, seed=1, min_radius=r) for r in (None, 0.0)}
     assert short[0.0]["rewires"] == short[None]["rewires"] and np.array_equal(short[None]["states"], short[0.0]["states"])
+    # A tree-size budget ends the run at exactly that many nodes, before the iterations run out.
+    sized = lmp.plan(net, terrain, start, goal, iterations=6000, seed=1, nodes=1000)
+    assert sized["tree_size"] == 1000 and sized["iterations"] < 6000, sized
+    with pytest.raises(ValueError, match="nodes must be at least 1"):
+        lmp.plan(net, terrain, start, goal, iterations=10, nodes=0)
 
 
 @pytest.mark.skipif(not hasattr(lmp, "simulate_rover"), reason="the module was built without MuJoCo")
