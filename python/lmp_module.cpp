@@ -500,8 +500,8 @@ PYBIND11_MODULE(lmp, m) {
         py::arg("seconds") = 0.0, py::arg("seed") = 0, py::arg("duration_weight") = 0.0, py::arg("min_radius") = py::none(),
         py::arg("nodes") = py::none(),
         "Plans from start (x, y, theta) to goal (x, y) with the network's setup (rover: RRT* at the start's heading; "
-        "rover-se2: RRT* over poses with the heading of arrival; diffdrive: SST) until iterations, seconds (if > 0) "
-        "or a tree of nodes nodes (SST: live ones), whichever comes first; rover edges cost -log p plus "
+        "rover-se2: RRT* over poses with the heading of arrival; diffdrive: SST) until the first of iterations, "
+        "seconds (if > 0) and nodes (a tree of that many; SST: live ones) runs out; rover edges cost -log p plus "
         "duration_weight per predicted second, and RRT* rewires within at least min_radius metres (None: the "
         "setup's, the whole 0.45 m range; 0: RRT*'s shrinking radius alone). A dict with solved, states [n, 3], "
         "p_success, regression, success_probability, cost (and controls), and the planner's iterations, tree_size, "
