@@ -2,8 +2,8 @@
 // Copyright (c) 2026 the lmp authors
 #pragma once
 
-// A progress bar on stderr for long jobs: done / total, rate and time left, redrawn at most
-// every 0.2 s. Thread-safe: workers call add() as they finish pieces of work.
+// A progress bar on stderr for long jobs: done / total, rate (or seconds per piece, for slow
+// work) and time left, redrawn at most every 0.2 s. Thread-safe: workers call add() as they finish pieces of work.
 
 #include <atomic>
 #include <chrono>
@@ -50,7 +50,14 @@ class ProgressBar {
     } else if (done >= total_) {
       std::snprintf(eta, sizeof eta, "done");
     }
-    std::fprintf(stderr, "\r%s [%s] %zu/%zu  %.0f/s  ETA %s   ", what_.c_str(), bar.c_str(), done, total_, rate, eta);
+    // Slow work (a path experiment's pair takes a minute) reads better as seconds per piece.
+    char pace[32] = "--";
+    if (rate >= 1) {
+      std::snprintf(pace, sizeof pace, "%.0f/s", rate);
+    } else if (rate > 0) {
+      std::snprintf(pace, sizeof pace, "%.0f s each", 1 / rate);
+    }
+    std::fprintf(stderr, "\r%s [%s] %zu/%zu  %s  ETA %s   ", what_.c_str(), bar.c_str(), done, total_, pace, eta);
     std::fflush(stderr);
   }
 
