@@ -99,9 +99,11 @@ inline experiment::StartNoise start_noise(const Command& c, bool rover) {
 inline Budget planning_budget(const Command& c) {
   Budget b;
   if (c.is_set("iterations")) b.max_iterations = std::size_t(c.count("iterations", std::int64_t(1) << 40));
-  if (c.is_set("nodes")) b.max_tree_size = std::size_t(c.count("nodes", std::int64_t(1) << 40));
-  if (c.is_set("nodes") && !c.is_set("iterations") && !c.is_set("time")) {
-    c.fail("--nodes needs --iterations or --time as well: a tree may stop growing before it has that many nodes");
+  if (c.is_set("nodes")) {
+    if (!c.is_set("iterations") && !c.is_set("time")) {
+      c.fail("--nodes needs --iterations or --time as well: a tree may stop growing before it has that many nodes");
+    }
+    b.max_tree_size = std::size_t(c.count("nodes", std::int64_t(1) << 40));
   }
   const bool counted = c.is_set("iterations") || c.is_set("nodes");
   const std::string clock = c.text("clock");
