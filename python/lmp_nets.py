@@ -19,7 +19,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from safetensors_f32 import write_safetensors
+from safetensors_f32 import read_safetensors, write_safetensors
 
 
 class Head(nn.Module):
@@ -91,6 +91,21 @@ def save_safetensors(net, path):
     tensors = {k: v.detach().to(torch.float32).contiguous().numpy() for k, v in net.state_dict().items()}
     scale = ",".join(repr(float(v)) for v in net.motion_scale)
     write_safetensors(tensors, path, {"architecture": net.architecture, "motion_scale": scale})
+
+
+def load_safetensors(path):
+    """The network of an lmp weight file (save_safetensors' or lmp train's), in eval mode."""
+    tensors, metadata = read_safetensors(path)
+    architectures = {"DiffDriveNet": DiffDriveNet, "RoverNet": RoverNet, "RoverNetWide": RoverNetWide,
+                     "RoverNetBigHead": RoverNetBigHead}
+    name = metadata.get("architecture", "")
+    if name not in architectures:
+        raise ValueError(f"{path}: architecture '{name}' is none of {', '.join(architectures)}")
+    net = architectures[name]()
+    net.load_state_dict({k: torch.from_numpy(v) for k, v in tensors.items()}, strict=True)
+    if "motion_scale" in metadata:
+        net.motion_scale = torch.tensor([float(v) for v in metadata["motion_scale"].split(",")], dtype=torch.float32)
+    return net.eval()
 
 
 def predict(net, patches, motions):

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Copyright (c) 2026 the lmp authors
-"""Writes float32 safetensors files as lmp reads them, with numpy alone (no torch, no safetensors
-package): a little-endian u64 header length, the JSON header padded to 8 bytes, the tensors."""
+"""Writes and reads float32 safetensors files as lmp does, with numpy alone (no torch, no
+safetensors package): a little-endian u64 header length, the JSON header padded to 8 bytes, the
+tensors."""
 import json
 import struct
 
@@ -21,3 +22,21 @@ def write_safetensors(tensors, path, metadata):
         out.write(struct.pack("<Q", len(text)) + text)
         for array in arrays.values():
             out.write(array.tobytes())
+
+
+def read_safetensors(path):
+    """(name -> float32 array, metadata) of a file that holds F32 tensors only."""
+    with open(path, "rb") as f:
+        raw = f.read()
+    length = struct.unpack("<Q", raw[:8])[0]
+    header = json.loads(raw[8:8 + length])
+    data = raw[8 + length:]
+    tensors = {}
+    for name, entry in header.items():
+        if name == "__metadata__":
+            continue
+        if entry["dtype"] != "F32":
+            raise ValueError(f"{path}: tensor {name} is {entry['dtype']}, not F32")
+        begin, end = entry["data_offsets"]
+        tensors[name] = np.frombuffer(data[begin:end], dtype="<f4").reshape(entry["shape"]).copy()
+    return tensors, header.get("__metadata__", {})
