@@ -86,6 +86,10 @@ def RoverNetBigHead():
     return LocalMotionNet("RoverNetBigHead", 100, Trunk([16, 16, 32, 32], 3, 512, dropout=0.2), hidden=(256, 128))
 
 
+ARCHITECTURES = {"DiffDriveNet": DiffDriveNet, "RoverNet": RoverNet, "RoverNetWide": RoverNetWide,
+                 "RoverNetBigHead": RoverNetBigHead}  # by the names lmp's weight files give
+
+
 def save_safetensors(net, path):
     """Writes the state_dict as F32 safetensors with lmp's metadata."""
     tensors = {k: v.detach().to(torch.float32).contiguous().numpy() for k, v in net.state_dict().items()}
@@ -96,12 +100,10 @@ def save_safetensors(net, path):
 def load_safetensors(path):
     """The network of an lmp weight file (save_safetensors' or lmp train's), in eval mode."""
     tensors, metadata = read_safetensors(path)
-    architectures = {"DiffDriveNet": DiffDriveNet, "RoverNet": RoverNet, "RoverNetWide": RoverNetWide,
-                     "RoverNetBigHead": RoverNetBigHead}
     name = metadata.get("architecture", "")
-    if name not in architectures:
-        raise ValueError(f"{path}: architecture '{name}' is none of {', '.join(architectures)}")
-    net = architectures[name]()
+    if name not in ARCHITECTURES:
+        raise ValueError(f"{path}: architecture '{name}' is none of {', '.join(ARCHITECTURES)}")
+    net = ARCHITECTURES[name]()
     net.load_state_dict({k: torch.from_numpy(v) for k, v in tensors.items()}, strict=True)
     if "motion_scale" in metadata:
         net.motion_scale = torch.tensor([float(v) for v in metadata["motion_scale"].split(",")], dtype=torch.float32)

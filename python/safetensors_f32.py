@@ -28,6 +28,8 @@ def read_safetensors(path):
     """(name -> float32 array, metadata) of a file that holds F32 tensors only."""
     with open(path, "rb") as f:
         raw = f.read()
+    if len(raw) < 8 or 8 + struct.unpack("<Q", raw[:8])[0] > len(raw):
+        raise ValueError(f"{path}: shorter than its header says: not a safetensors file")
     length = struct.unpack("<Q", raw[:8])[0]
     header = json.loads(raw[8:8 + length])
     data = raw[8 + length:]
@@ -38,5 +40,8 @@ def read_safetensors(path):
         if entry["dtype"] != "F32":
             raise ValueError(f"{path}: tensor {name} is {entry['dtype']}, not F32")
         begin, end = entry["data_offsets"]
+        if not 0 <= begin <= end <= len(data) or end - begin != 4 * int(np.prod(entry["shape"])):
+            raise ValueError(f"{path}: tensor {name}'s bytes {begin}-{end} do not hold shape {entry['shape']} "
+                             f"within the file's {len(data)}")
         tensors[name] = np.frombuffer(data[begin:end], dtype="<f4").reshape(entry["shape"]).copy()
     return tensors, header.get("__metadata__", {})

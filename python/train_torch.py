@@ -94,7 +94,7 @@ def main():
         train = np.concatenate([train, train + len(dataset)])  # the mirrored copies
     n = len(dataset)
 
-    net = lmp_nets.DiffDriveNet() if info["architecture"] == "DiffDriveNet" else lmp_nets.RoverNet()
+    net = lmp_nets.ARCHITECTURES[info["architecture"]]()
     with torch.no_grad():  # lmp's start: He-uniform weights (+-sqrt(6 / fan_in)), zero biases,
         for name, p in net.named_parameters():  # the regression output at the labels' mean
             if name.endswith("weight"):

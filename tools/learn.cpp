@@ -252,10 +252,9 @@ int eval_with(const Command& c, const data::Dataset& d, const std::vector<std::s
       labels.push_back(s.success);
       double success = 0, regression = 0;
       for (std::size_t m = 0; m < nets.size(); ++m) {
-        // Planners on such a CPU run the float network; the figures here are bf16's on any CPU.
-        const auto e = reduced.empty()          ? nets[m]->evaluate(s.patch, s.motion, ws)
-                       : Reduced::accelerated() ? reduced[m]->evaluate(s.patch, s.motion, reduced_ws)
-                                                : reduced[m]->head(reduced[m]->features_without_avx512(s.patch, reduced_ws), s.motion);
+        // Planners on a CPU without AVX-512 BF16 run the float network; these figures are bf16's on any CPU.
+        const auto e = reduced.empty() ? nets[m]->evaluate(s.patch, s.motion, ws)
+                                       : reduced[m]->evaluate_in_bf16(s.patch, s.motion, reduced_ws);
         success += double(e.success) / members;
         regression += double(e.regression) / members;
       }

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <exception>
 #include <functional>
+#include <optional>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include <lmp/error.hpp>
 #include <lmp/io/npy.hpp>
 #include <lmp/nn/architectures.hpp>
+#include <lmp/nn/bf16_net.hpp>
 #include <lmp/nn/weights.hpp>
 #include <lmp/terrain/heightmap_io.hpp>
 #include <lmp/terrain/obstacle_maps.hpp>
@@ -118,12 +120,16 @@ Command predict_command() {
   c.required("weights", "W.safetensors", "network weights")
       .required("patches", "P.npy", "float32 [N, S, S] robot-centred patches (S = 80 or 100)")
       .required("inputs", "U.npy", "float32 [N, 2] motions: (v m/s, omega rad/s) or target (x, y) m; the weights' motion_scale applies")
-      .required("out", "Y.npy", "float32 [N, 2] output: (success probability, regression)");
+      .required("out", "Y.npy", "float32 [N, 2] output: (success probability, regression)")
+      .option("precision", "fp32|bf16", "the trunk's convolutions in float or bfloat16 (nn::Bf16Net, computed without\n"
+                                        "AVX-512 BF16 where the CPU lacks it)", "fp32");
   return c;
 }
 
 template <class Net>
 int run_predict_with(const Command& c, const lmp::nn::Safetensors& weights) {
+  const std::string precision = c.text("precision");
+  if (precision != "fp32" && precision != "bf16") c.fail("--precision must be fp32 or bf16, got '" + precision + "'");
   Net net;
   lmp::nn::load_weights(net, weights, c.text("weights"));
   const lmp::NpyArray patches = lmp::read_npy(c.text("patches"));
@@ -147,16 +153,21 @@ int run_predict_with(const Command& c, const lmp::nn::Safetensors& weights) {
     }
   }
   typename Net::Workspace ws;
+  using Reduced = lmp::nn::Bf16Net<Net>;
+  const std::optional<Reduced> reduced = precision == "bf16" ? std::optional<Reduced>(net) : std::nullopt;
+  typename Reduced::Workspace reduced_ws;
   std::vector<float> out(2 * n);
   for (std::size_t k = 0; k < n; ++k) {
     const typename Net::Motion m = Eigen::Map<const typename Net::Motion>(inputs.data.data() + k * Net::motion_size);
-    const auto e = net.evaluate(patches.data.data() + k * Net::patch_values, m, ws);
+    const float* patch = patches.data.data() + k * Net::patch_values;
+    const auto e = reduced ? reduced->evaluate_in_bf16(patch, m, reduced_ws) : net.evaluate(patch, m, ws);
     out[2 * k] = e.success;
     out[2 * k + 1] = e.regression;
   }
   const std::size_t shape[] = {n, 2};
   lmp::write_npy(c.text("out"), shape, out);
-  std::cout << "wrote " << c.text("out") << ": " << n << " estimates from " << Net::Arch::name << "\n";
+  std::cout << "wrote " << c.text("out") << ": " << n << " estimates from " << Net::Arch::name
+            << (reduced ? " in bf16" : "") << "\n";
   return 0;
 }
 

@@ -198,6 +198,12 @@ void check_network(std::uint64_t seed, float input_scale) {
   const typename Net::Motion m(0.3f, -0.1f);
   CHECK(bf16.evaluate(patch.data(), m, fast_ws).success ==
         doctest::Approx(double(net.evaluate(patch.data(), m, ws).success)).epsilon(0.02));
+  // evaluate_in_bf16: the bf16 arithmetic on any CPU, the float network's never.
+  const auto reduced = bf16.evaluate_in_bf16(patch.data(), m, fast_ws);
+  const auto reference = bf16.head(scalar, m);
+  CHECK(reduced.success == reference.success);
+  CHECK(reduced.regression == reference.regression);
+  CHECK(reduced.success != net.evaluate(patch.data(), m, ws).success);
 }
 }  // namespace
 

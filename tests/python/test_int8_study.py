@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Copyright (c) 2026 the lmp authors
-"""python/int8_study.py's pieces against independent oracles, and the study on the shipped
-model: its float path equals lmp's, and its bf16 rounding is Bf16Net's rule."""
+"""python/int8_study.py's pieces against independent oracles: its bf16 network against lmp
+predict --precision bf16, its roundings against brute force and their own grids; the study on
+the shipped model."""
 import os
 import subprocess
 import sys
@@ -11,10 +12,12 @@ import numpy as np
 import pytest
 import torch
 
+import lmp
+
 ROOT = os.environ.get("LMP_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "python"))
 import lmp_nets  # noqa: E402
-from int8_study import bf16, int8_weights, uint8_inputs  # noqa: E402
+from int8_study import bf16, int8_weights, probabilities, uint8_inputs  # noqa: E402
 from safetensors_f32 import read_safetensors, write_safetensors  # noqa: E402
 
 
@@ -30,6 +33,10 @@ def test_safetensors_round_trip_and_f32_only():
         raw = open(path, "rb").read().replace(b'"F32"', b'"F16"', 1)
         open(path, "wb").write(raw)
         with pytest.raises(ValueError, match="F16, not F32"):
+            read_safetensors(path)
+        write_safetensors(tensors, path, {})
+        open(path, "r+b").truncate(os.path.getsize(path) - 4)
+        with pytest.raises(ValueError, match="tensor b's bytes 48-68 do not hold shape"):
             read_safetensors(path)
 
 
@@ -47,7 +54,7 @@ def test_load_safetensors_gives_the_saved_network():
         assert torch.equal(back(patches, motions)[0], net(patches, motions)[0])
 
 
-def test_bf16_is_the_nearest_with_ties_to_even():
+def test_bf16_is_the_nearest_with_ties_to_even_subnormals_to_zero():
     rng = np.random.default_rng(5)
     x = np.concatenate([rng.standard_normal(2000) * 10.0 ** rng.integers(-6, 6, 2000),
                         [1 + 2.0**-8, 1 + 3 * 2.0**-8, -(1 + 2.0**-8)]]).astype(np.float32)  # exact ties
@@ -58,30 +65,65 @@ def test_bf16_is_the_nearest_with_ties_to_even():
     even = ((bits >> 16) & 1) == 0
     want = np.where(d_below < d_above, below, np.where(d_above < d_below, above, np.where(even, below, above)))
     assert np.array_equal(got, want)
+    # As lmp's to_bf16 (and the hardware): subnormals become zeros of their sign, NaN stays NaN.
+    special = bf16(torch.tensor([1e-39, -1e-39, float("nan")], dtype=torch.float32)).numpy()
+    assert special[0] == 0 and not np.signbit(special[0]) and special[1] == 0 and np.signbit(special[1])
+    assert np.isnan(special[2])
 
 
-def test_int8_weights_and_uint8_inputs_stay_within_half_a_step():
+def test_int8_weights_lie_on_127_steps_a_side_per_channel():
     torch.manual_seed(3)
     w = torch.randn(6, 3, 3, 3)
     q = int8_weights(w)
-    step = w.abs().flatten(1).max(1).values / 127
-    assert torch.all((q - w).abs().flatten(1).max(1).values <= step / 2 + 1e-7)
-    assert torch.allclose(q.abs().flatten(1).max(1).values, w.abs().flatten(1).max(1).values)
-    assert len(torch.unique(torch.round(q / step.view(-1, 1, 1, 1)))) <= 255
-    x = torch.rand(100) * 3 - 1
+    step = (w.abs().flatten(1).max(1).values / 127).view(-1, 1, 1, 1)
+    codes = q / step
+    assert torch.allclose(codes, torch.round(codes), atol=1e-4) and codes.abs().max() <= 127 + 1e-4
+    assert torch.all((q - w).abs() <= step / 2 + 1e-7) and not torch.equal(q, w)
+    assert torch.allclose(codes.abs().flatten(1).max(1).values, torch.full((6,), 127.0))
+
+
+def test_uint8_inputs_keep_zero_and_saturate():
+    x = torch.cat([torch.linspace(-1.5, 2.5, 400), torch.zeros(1)])
     low, high = torch.tensor(-1.0), torch.tensor(2.0)
     u = uint8_inputs(x, low, high)
-    assert torch.all((u - x).abs() <= 3 / 255 / 2 + 1e-6) and len(torch.unique(u)) <= 256
+    step = 3 / 255
+    codes = u / step + torch.round(torch.tensor(1.0) / step)
+    assert torch.allclose(codes, torch.round(codes), atol=1e-3)
+    assert codes.min() >= -1e-3 and codes.max() <= 255 + 1e-3
+    inside = (x >= low) & (x <= high)
+    assert torch.all((u - x)[inside].abs() <= step / 2 + 1e-6) and not torch.equal(u, x)
+    assert u[-1] == 0  # zero exactly
+    assert torch.allclose(u[x < -1.1], torch.full_like(u[x < -1.1], float(u.min())))  # saturated below
+    assert u.min() >= -1 - step and u.max() <= 2 + step
+
+
+def test_bf16_network_is_lmps():
+    cli = os.environ["LMP_CLI"]
+    weights = os.path.join(ROOT, "models", "rover-se2.safetensors")
+    dataset = lmp.Dataset(os.path.join(ROOT, "data", "rover-se2"))
+    patches, motions = dataset.samples(list(range(0, 4000, 100)))
+    with tempfile.TemporaryDirectory() as tmp:
+        paths = [os.path.join(tmp, n) for n in ("p.npy", "u.npy", "y.npy")]
+        np.save(paths[0], patches)
+        np.save(paths[1], motions)
+        subprocess.run([cli, "predict", "--weights", weights, "--patches", paths[0], "--inputs", paths[1], "--out", paths[2],
+                        "--precision", "bf16"], check=True, capture_output=True)
+        theirs = np.load(paths[2])[:, 0]
+    net = lmp_nets.load_safetensors(weights)
+    P, M = torch.from_numpy(patches), torch.from_numpy(motions)
+    ours = probabilities(net, P, M, ["bf16"] * 4, ["bf16"] * 4)
+    exact = probabilities(net, P, M, ["float"] * 4, ["float"] * 4)
+    assert np.abs(ours - theirs).max() < 1e-5  # the same roundings; sums in another order
+    assert np.abs(exact - theirs).max() > 1e-4  # and not the float network
 
 
 def test_study_on_the_shipped_rover_model():
-    out = subprocess.run([sys.executable, os.path.join(ROOT, "python", "int8_study.py"), "--weights",
-                          os.path.join(ROOT, "models", "rover-se2.safetensors"), "--data", os.path.join(ROOT, "data", "rover-se2"),
-                          "--patches", "12"], capture_output=True, text=True, check=True).stdout
+    study = [sys.executable, os.path.join(ROOT, "python", "int8_study.py"), "--weights",
+             os.path.join(ROOT, "models", "rover-se2.safetensors"), "--data", os.path.join(ROOT, "data", "rover-se2")]
+    out = subprocess.run(study + ["--motions", "12"], capture_output=True, text=True, check=True).stdout
     assert "12 evaluation motions" in out and "PyTorch against lmp" in out
     rows = {line[:34].strip(): float(line[34:].split()[0]) for line in out.splitlines()[2:]}
-    assert len(rows) == 9 and rows["bf16 (Bf16Net)"] <= 0.01  # Bf16Net's own bound (CTest, lmp eval)
-    bad = subprocess.run([sys.executable, os.path.join(ROOT, "python", "int8_study.py"), "--weights",
-                          os.path.join(ROOT, "models", "rover-se2.safetensors"), "--data", os.path.join(ROOT, "data", "rover-se2"),
-                          "--patches", "0"], capture_output=True, text=True)
-    assert bad.returncode != 0 and "--patches must be at least 1" in bad.stderr
+    assert len(rows) == 9 and rows["int8 weights only"] > 0 and rows["int8, static ranges"] > 0
+    for motions, message in (("0", "--motions must be at least 1"), ("1", "an AUC needs both")):
+        bad = subprocess.run(study + ["--motions", motions], capture_output=True, text=True)
+        assert bad.returncode != 0 and message in bad.stderr

@@ -127,6 +127,25 @@ expect_error "zero-sized map" "zero-sized" picture_of "$dir/zero.npy"
 # --- lmp plan ------------------------------------------------------------------------------
 expect_success "weights rover" "$lmp" weights --setup rover --seed 1 --out "$dir/rover.safetensors"
 expect_success "weights diffdrive" "$lmp" weights --setup diffdrive --seed 1 --out "$dir/dd.safetensors"
+# lmp predict --precision bf16: Bf16Net's arithmetic on any CPU, near float's and not equal to it.
+"$lmp_python" - "$dir" <<'PY' && ok || bad "predict: patches and targets written"
+import sys, numpy as np
+rng = np.random.default_rng(4)
+np.save(sys.argv[1] + "/pp.npy", (rng.standard_normal((30, 100, 100)) * 0.05).astype(np.float32))
+np.save(sys.argv[1] + "/pu.npy", rng.uniform(-0.4, 0.4, (30, 2)).astype(np.float32))
+PY
+predict_rover() { "$lmp" predict --weights "$models/rover-se2.safetensors" --patches "$dir/pp.npy" --inputs "$dir/pu.npy" "$@"; }
+expect_success "predict fp32" predict_rover --out "$dir/p32.npy"
+expect_success "predict bf16" predict_rover --precision bf16 --out "$dir/p16.npy"
+"$lmp_python" - "$dir/p32.npy" "$dir/p16.npy" <<'PY' && ok || bad "predict --precision bf16: success within 0.02 of float, not all equal"
+import sys, numpy as np
+a, b = np.load(sys.argv[1]), np.load(sys.argv[2])
+assert a.shape == b.shape == (30, 2)
+d = np.abs(a[:, 0] - b[:, 0])
+assert d.max() <= 0.02 and (d > 0).any(), d.max()
+PY
+expect_error "predict: unknown precision" "--precision must be fp32 or bf16, got 'fp16'" predict_rover --precision fp16 \
+  --out "$dir/p8.npy"
 expect_success "terrain map.png" "$lmp" terrain --family steps --seed 2 --size 4 --cells 200 --max-height 0.3 --out "$dir/map.png"
 # Plans the tests rely on are budgeted by iterations (600 solve this problem for seeds 0 and 5)
 # and must be solved: exit 3 (no path) fails.

@@ -138,6 +138,13 @@ class Bf16Net {
   }
   Estimate<float> evaluate(const float* patch, const Motion& m, Workspace& ws) const { return head(features(patch, ws), m); }
 
+  /// evaluate() in bfloat16 arithmetic on any CPU, for reports of its accuracy: the AVX-512
+  /// kernels where the CPU has them, else features_without_avx512() (slow), where evaluate()
+  /// would run the float network.
+  Estimate<float> evaluate_in_bf16(const float* patch, const Motion& m, Workspace& ws) const {
+    return head(accelerated() ? features(patch, ws) : features_without_avx512(patch, ws), m);
+  }
+
  private:
   template <bool vector>
   Features trunk(const float* patch, Workspace& ws) const {
