@@ -29,13 +29,15 @@ from train_torch import roc_auc
 
 
 def bf16(x):
-    """x rounded as lmp's to_bf16: the nearest bfloat16 (ties to even), subnormals to zeros of
-    their sign, NaN kept; as float32."""
+    """A float32 tensor rounded as lmp's to_bf16: the nearest bfloat16 (ties to even), subnormals
+    to zeros of their sign, a NaN to a quiet NaN of its upper half."""
+    if x.dtype != torch.float32:
+        raise TypeError(f"bf16: a float32 tensor, got {x.dtype}")
     bits = x.contiguous().view(torch.int32)
     rounded = ((bits + 0x7FFF + ((bits >> 16) & 1)) >> 16) << 16
-    subnormal = (bits & 0x7F800000) == 0
-    rounded = torch.where(subnormal, bits & torch.tensor(-0x80000000, dtype=torch.int32), rounded)
-    return torch.where(torch.isnan(x), x, rounded.view(torch.float32))
+    rounded = torch.where((bits & 0x7F800000) == 0, bits & torch.tensor(-0x80000000, dtype=torch.int32), rounded)
+    rounded = torch.where(torch.isnan(x), ((bits >> 16) | 0x40) << 16, rounded)
+    return rounded.view(torch.float32)
 
 
 def int8_weights(w):
@@ -46,8 +48,8 @@ def int8_weights(w):
 
 
 def uint8_inputs(x, low, high):
-    """255 steps over [low, high] with an integer zero point (so that zero stays exact, as a
-    u8 x s8 kernel's offset needs); values outside saturate."""
+    """Tensor x on 255 steps over [low, high] (tensors, low <= 0 <= high) with an integer zero
+    point, so that zero stays exact, as a u8 x s8 kernel's offset needs; values outside saturate."""
     step = (high - low).clamp(min=1e-30) / 255
     zero = torch.round(-low / step)
     return (torch.clamp(torch.round(x / step) + zero, 0, 255) - zero) * step
@@ -57,10 +59,20 @@ def convolutions(net):
     return [getattr(net.trunk, f"conv{i + 1}") for i in range(4)]
 
 
-def probabilities(net, patches, motions, inputs, weights, ranges=None):
+INPUTS, WEIGHTS = ("float", "bf16", "uint8"), ("float", "bf16", "int8")
+
+
+def probabilities(net, patches, motions, inputs, weights, ranges=None, batch=500):
     """Success probabilities with each convolution's inputs and weights rounded as asked: per
-    convolution 'float', 'bf16' or 'int8' (inputs: 'uint8', over the given ranges, else each
-    patch's own). The network's own forward runs, its convolutions' inputs rounded by hooks."""
+    convolution one of INPUTS and WEIGHTS ('uint8' over the given ranges, else each patch's own).
+    The network's own forward runs (in eval mode), its convolutions' inputs rounded by hooks, in
+    batches that keep conv1's output small."""
+    convs = convolutions(net)
+    if len(inputs) != len(convs) or len(weights) != len(convs) or not set(inputs) <= set(INPUTS) \
+            or not set(weights) <= set(WEIGHTS):
+        raise ValueError(f"probabilities: {len(convs)} inputs of {INPUTS} and weights of {WEIGHTS}, "
+                         f"got {inputs} and {weights}")
+
     def rounded_input(i):
         def hook(_, args):
             x = args[0]
@@ -76,33 +88,37 @@ def probabilities(net, patches, motions, inputs, weights, ranges=None):
             return None
         return hook
 
-    convs = convolutions(net)
-    kept = [conv.weight.data for conv in convs]
+    kept, training = [conv.weight.data for conv in convs], net.training
     hooks = [conv.register_forward_pre_hook(rounded_input(i)) for i, conv in enumerate(convs)]
     try:
         for conv, w, how in zip(convs, kept, weights):
             conv.weight.data = {"float": w, "bf16": bf16(w), "int8": int8_weights(w)}[how]
+        net.eval()
         with torch.no_grad():
-            return torch.softmax(net.eval()(patches, motions)[0], 1)[:, 0].numpy()
+            return np.concatenate([torch.softmax(net(patches[k:k + batch], motions[k:k + batch])[0], 1)[:, 0].numpy()
+                                   for k in range(0, len(patches), batch)])
     finally:
         for hook in hooks:
             hook.remove()
         for conv, w in zip(convs, kept):
             conv.weight.data = w
+        net.train(training)
 
 
 def input_ranges(net, patches):
     """(low, high) of each convolution's input over all the patches, zero within it."""
-    ranges = []
+    ranges, training = [], net.training
     hooks = [conv.register_forward_pre_hook(
         lambda _, args: ranges.append((min(float(args[0].min()), 0.0), max(float(args[0].max()), 0.0))))
         for conv in convolutions(net)]
     try:
+        net.eval()
         with torch.no_grad():
-            net.eval().trunk(patches)
+            net.trunk(patches)
     finally:
         for hook in hooks:
             hook.remove()
+        net.train(training)
     return ranges
 
 
@@ -149,7 +165,8 @@ def main():
     gap = float(np.abs(exact - reference).max())
     if gap > 1e-4:
         sys.exit(f"int8_study: PyTorch's float network differs from lmp's by {gap:.2g}: wrong weights or data")
-    calibration = np.sort(rng.choice(training, size=min(1000, len(training)), replace=False))
+    # Its own generator: the static ranges do not depend on --motions.
+    calibration = np.sort(np.random.default_rng(a.seed + 1).choice(training, size=min(1000, len(training)), replace=False))
     static = input_ranges(net, torch.from_numpy(dataset.samples(calibration.tolist())[0]))
     print(f"{os.path.basename(a.weights)}: {len(ids)} evaluation motions; float AUC {roc_auc(exact, success):.4f}, "
           f"PyTorch against lmp {gap:.1g}")

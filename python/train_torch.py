@@ -94,6 +94,8 @@ def main():
         train = np.concatenate([train, train + len(dataset)])  # the mirrored copies
     n = len(dataset)
 
+    if info["architecture"] not in lmp_nets.ARCHITECTURES:
+        sys.exit(f"train_torch: no PyTorch network for architecture '{info['architecture']}'")
     net = lmp_nets.ARCHITECTURES[info["architecture"]]()
     with torch.no_grad():  # lmp's start: He-uniform weights (+-sqrt(6 / fan_in)), zero biases,
         for name, p in net.named_parameters():  # the regression output at the labels' mean

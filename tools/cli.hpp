@@ -199,4 +199,11 @@ std::string one_of(const Names& names) {
 }
 inline std::string one_of(std::initializer_list<std::string_view> names) { return one_of<decltype(names)>(names); }
 
+/// Whether --precision (fp32 or bf16) asks for the trunk's convolutions in bfloat16.
+inline bool bf16_precision(const Command& c) {
+  const std::string precision = c.text("precision");
+  if (precision != "fp32" && precision != "bf16") c.fail("--precision must be fp32 or bf16, got '" + precision + "'");
+  return precision == "bf16";
+}
+
 }  // namespace lmp::cli

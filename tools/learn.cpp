@@ -216,11 +216,10 @@ int eval_with(const Command& c, const data::Dataset& d, const std::vector<std::s
   }
   const double tau = c.is_set("tau") ? c.real("tau") : Setup::tau;
   if (!(tau > 0 && tau < 1)) c.fail("--tau must lie in (0, 1), got " + c.text("tau"));
-  const std::string precision = c.text("precision");
-  if (precision != "fp32" && precision != "bf16") c.fail("--precision must be fp32 or bf16, got '" + precision + "'");
+  const bool bf16 = cli::bf16_precision(c);
   using Reduced = nn::Bf16Net<Net>;
   std::vector<std::unique_ptr<Reduced>> reduced;
-  if (precision == "bf16") {
+  if (bf16) {
     for (const auto& net : nets) reduced.push_back(std::make_unique<Reduced>(*net));
     if (!Reduced::accelerated()) {
       std::cerr << "lmp eval: this CPU lacks AVX-512 BF16; the bf16 arithmetic is computed without it (slowly)\n";
@@ -313,7 +312,7 @@ int eval_with(const Command& c, const data::Dataset& d, const std::vector<std::s
     }
   }
   if (!reasons.empty()) report["left_out"] = left_out_counts(d, all, reasons);
-  report["arithmetic"] = precision;  // ("precision" is the classifier's, at tau)
+  report["arithmetic"] = std::string(bf16 ? "bf16" : "fp32");  // ("precision" is the classifier's, at tau)
   report["ensemble"] = nets.size();
   if (!reduced.empty()) {
     report["bf16_accelerated"] = Reduced::accelerated();

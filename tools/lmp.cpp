@@ -128,8 +128,6 @@ Command predict_command() {
 
 template <class Net>
 int run_predict_with(const Command& c, const lmp::nn::Safetensors& weights) {
-  const std::string precision = c.text("precision");
-  if (precision != "fp32" && precision != "bf16") c.fail("--precision must be fp32 or bf16, got '" + precision + "'");
   Net net;
   lmp::nn::load_weights(net, weights, c.text("weights"));
   const lmp::NpyArray patches = lmp::read_npy(c.text("patches"));
@@ -152,10 +150,14 @@ int run_predict_with(const Command& c, const lmp::nn::Safetensors& weights) {
       }
     }
   }
-  typename Net::Workspace ws;
   using Reduced = lmp::nn::Bf16Net<Net>;
-  const std::optional<Reduced> reduced = precision == "bf16" ? std::optional<Reduced>(net) : std::nullopt;
+  std::optional<Reduced> reduced;
+  if (lmp::cli::bf16_precision(c)) {
+    reduced.emplace(net);
+    if (!Reduced::accelerated()) std::cerr << "lmp predict: this CPU lacks AVX-512 BF16; the bf16 arithmetic is computed without it (slowly)\n";
+  }
   typename Reduced::Workspace reduced_ws;
+  typename Net::Workspace& ws = reduced_ws.net;
   std::vector<float> out(2 * n);
   for (std::size_t k = 0; k < n; ++k) {
     const typename Net::Motion m = Eigen::Map<const typename Net::Motion>(inputs.data.data() + k * Net::motion_size);
@@ -183,6 +185,7 @@ int run_predict_as_named(const Command& c, const lmp::nn::Safetensors& weights) 
 
 int run_predict(const Command& c) {
   using namespace lmp::nn;
+  lmp::cli::bf16_precision(c);  // a bad --precision is named before any file is read
   return run_predict_as_named<DiffDriveNet<float>, RoverNet<float>, RoverNetWide<float>, RoverNetBigHead<float>>(
       c, read_safetensors(c.text("weights")));
 }

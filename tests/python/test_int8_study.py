@@ -66,9 +66,12 @@ def test_bf16_is_the_nearest_with_ties_to_even_subnormals_to_zero():
     want = np.where(d_below < d_above, below, np.where(d_above < d_below, above, np.where(even, below, above)))
     assert np.array_equal(got, want)
     # As lmp's to_bf16 (and the hardware): subnormals become zeros of their sign, NaN stays NaN.
-    special = bf16(torch.tensor([1e-39, -1e-39, float("nan")], dtype=torch.float32)).numpy()
+    nan = np.array([0x7F812345], dtype=np.uint32).view(np.float32)  # a signalling NaN, low bits set
+    special = bf16(torch.from_numpy(np.concatenate([np.float32([1e-39, -1e-39]), nan]))).numpy()
     assert special[0] == 0 and not np.signbit(special[0]) and special[1] == 0 and np.signbit(special[1])
-    assert np.isnan(special[2])
+    assert special[2:].view(np.uint32)[0] == 0x7FC10000  # quiet, its upper half kept
+    with pytest.raises(TypeError, match="float32"):
+        bf16(torch.ones(2, dtype=torch.float64))
 
 
 def test_int8_weights_lie_on_127_steps_a_side_per_channel():
@@ -83,18 +86,20 @@ def test_int8_weights_lie_on_127_steps_a_side_per_channel():
 
 
 def test_uint8_inputs_keep_zero_and_saturate():
+    # -0.7 / step is no whole number: a grid from low itself would miss zero by 0.0012.
     x = torch.cat([torch.linspace(-1.5, 2.5, 400), torch.zeros(1)])
-    low, high = torch.tensor(-1.0), torch.tensor(2.0)
+    low, high = torch.tensor(-0.7), torch.tensor(2.0)
     u = uint8_inputs(x, low, high)
-    step = 3 / 255
-    codes = u / step + torch.round(torch.tensor(1.0) / step)
+    step = 2.7 / 255
+    codes = u / step + round(0.7 / step)
     assert torch.allclose(codes, torch.round(codes), atol=1e-3)
     assert codes.min() >= -1e-3 and codes.max() <= 255 + 1e-3
-    inside = (x >= low) & (x <= high)
+    inside = (x >= low + step) & (x <= high - step)
     assert torch.all((u - x)[inside].abs() <= step / 2 + 1e-6) and not torch.equal(u, x)
     assert u[-1] == 0  # zero exactly
-    assert torch.allclose(u[x < -1.1], torch.full_like(u[x < -1.1], float(u.min())))  # saturated below
-    assert u.min() >= -1 - step and u.max() <= 2 + step
+    below, above = x < -0.8, x > 2.1
+    assert torch.all(u[below] == u.min()) and torch.all(u[above] == u.max())  # saturated
+    assert u.min() >= -0.7 - step and u.max() <= 2 + step
 
 
 def test_bf16_network_is_lmps():
@@ -113,7 +118,9 @@ def test_bf16_network_is_lmps():
     P, M = torch.from_numpy(patches), torch.from_numpy(motions)
     ours = probabilities(net, P, M, ["bf16"] * 4, ["bf16"] * 4)
     exact = probabilities(net, P, M, ["float"] * 4, ["float"] * 4)
-    assert np.abs(ours - theirs).max() < 1e-5  # the same roundings; sums in another order
+    # The same roundings, sums in another order, which can flip a later rounding: measured at most
+    # 6.5e-6 on 100 such patches, against 0.0022 when the weights go unrounded.
+    assert np.abs(ours - theirs).max() < 5e-5
     assert np.abs(exact - theirs).max() > 1e-4  # and not the float network
 
 
@@ -123,7 +130,7 @@ def test_study_on_the_shipped_rover_model():
     out = subprocess.run(study + ["--motions", "12"], capture_output=True, text=True, check=True).stdout
     assert "12 evaluation motions" in out and "PyTorch against lmp" in out
     rows = {line[:34].strip(): float(line[34:].split()[0]) for line in out.splitlines()[2:]}
-    assert len(rows) == 9 and rows["int8 weights only"] > 0 and rows["int8, static ranges"] > 0
+    assert len(rows) == 9 and rows["bf16 (Bf16Net)"] <= 0.01 < rows["int8, static ranges"]
     for motions, message in (("0", "--motions must be at least 1"), ("1", "an AUC needs both")):
         bad = subprocess.run(study + ["--motions", motions], capture_output=True, text=True)
         assert bad.returncode != 0 and message in bad.stderr

@@ -137,15 +137,17 @@ PY
 predict_rover() { "$lmp" predict --weights "$models/rover-se2.safetensors" --patches "$dir/pp.npy" --inputs "$dir/pu.npy" "$@"; }
 expect_success "predict fp32" predict_rover --out "$dir/p32.npy"
 expect_success "predict bf16" predict_rover --precision bf16 --out "$dir/p16.npy"
-"$lmp_python" - "$dir/p32.npy" "$dir/p16.npy" <<'PY' && ok || bad "predict --precision bf16: success within 0.02 of float, not all equal"
+"$lmp_python" - "$dir/p32.npy" "$dir/p16.npy" <<'PY' && ok || bad "predict --precision bf16: success within the 0.01 rule of float, not all equal"
 import sys, numpy as np
 a, b = np.load(sys.argv[1]), np.load(sys.argv[2])
 assert a.shape == b.shape == (30, 2)
 d = np.abs(a[:, 0] - b[:, 0])
-assert d.max() <= 0.02 and (d > 0).any(), d.max()
+assert d.max() <= 0.01 and (d > 0).any(), d.max()
 PY
-expect_error "predict: unknown precision" "--precision must be fp32 or bf16, got 'fp16'" predict_rover --precision fp16 \
-  --out "$dir/p8.npy"
+# A bad --precision is named before any file is read (here the weights are missing too), and writes nothing.
+expect_error "predict: unknown precision" "--precision must be fp32 or bf16, got 'fp16'" "$lmp" predict \
+  --weights "$dir/none.safetensors" --patches "$dir/pp.npy" --inputs "$dir/pu.npy" --precision fp16 --out "$dir/p8.npy"
+[[ ! -e "$dir/p8.npy" ]] && ok || bad "predict: a refused --precision wrote its output"
 expect_success "terrain map.png" "$lmp" terrain --family steps --seed 2 --size 4 --cells 200 --max-height 0.3 --out "$dir/map.png"
 # Plans the tests rely on are budgeted by iterations (600 solve this problem for seeds 0 and 5)
 # and must be solved: exit 3 (no path) fails.
@@ -633,9 +635,9 @@ fi
 
 if in_part 2; then
 # bf16_report FILE CONDITION: lmp eval --precision bf16 wrote FILE, whose probabilities differ from
-# float's (by under 0.05) exactly when the CPU ran bf16, and the Python CONDITION on r holds.
+# float's (by under 0.05: the bf16 arithmetic on any CPU), and the Python CONDITION on r holds.
 bf16_report() {
-  "$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r["arithmetic"] == "bf16" and (0 < r["largest_success_difference_from_fp32"] < 0.05) == r["bf16_accelerated"] and eval(sys.argv[2]), r' "$@"
+  "$lmp_python" -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r["arithmetic"] == "bf16" and 0 < r["largest_success_difference_from_fp32"] < 0.05 and eval(sys.argv[2]), r' "$@"
 }
 # --- lmp collect ---------------------------------------------------------------------------
 collect() { "$lmp" collect --setup diffdrive --terrains 3 --motions 2500 --chunk 500 --seed 4 "$@"; }
