@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <exception>
 #include <functional>
-#include <optional>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
